@@ -1,0 +1,21 @@
+# The two commands of the README: `make demo` (the main job) and `make test`.
+.PHONY: setup demo test bench lock clean
+
+setup:
+	@bash scripts/setup.sh
+
+demo: setup
+	.venv/bin/s2s demo
+
+test: setup
+	.venv/bin/python -m pytest -q
+
+bench: setup
+	.venv/bin/s2s bench engine --json
+
+lock: setup
+	.venv/bin/python -m pip freeze --exclude-editable | grep -v '^strokes2surface' > constraints.txt.new
+	@echo "review and move constraints.txt.new over constraints.txt"
+
+clean:
+	rm -rf .venv .s2s .pytest_cache

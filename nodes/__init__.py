@@ -1,0 +1,1 @@
+"""Pure stage functions, one public function per module, grouped by pipeline stage."""

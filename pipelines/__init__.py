@@ -1,0 +1,1 @@
+"""Pipeline assembly (wiring only) and the registry of runnable jobs."""

@@ -1,0 +1,250 @@
+"""The ``s2s`` command line: run, demo, plan, sweep, gc, runs, nodes, pipelines, bench."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from collections.abc import Sequence
+from typing import Any
+
+from .errors import S2SError
+from .executor import Scheduler, run
+from .params import declared, overrides_from, resolve
+from .records import failure_lines
+from .store import VERIFY_MODES, Store
+
+DEFAULT_STORE = ".s2s"
+
+
+def _job(name: str | None):  # imported late: the engine does not depend on the pipelines at import
+    from pipelines.registry import get_job
+
+    return get_job(name)
+
+
+def _common(p: argparse.ArgumentParser, *, pipeline: bool = True) -> None:
+    if pipeline:
+        p.add_argument("pipeline", nargs="?", help="pipeline name (see `s2s pipelines`); default: the whole job")
+    p.add_argument("--store", default=os.environ.get("S2S_STORE", DEFAULT_STORE),
+                   help="artifact store: a directory or any fsspec URL (memory://, s3://bucket/prefix)")
+    p.add_argument("--storage-option", action="append", default=[], metavar="KEY=VALUE",
+                   help="fsspec storage option (repeatable), e.g. endpoint_url=http://127.0.0.1:5000")
+    p.add_argument("--verify", choices=VERIFY_MODES, default="full", help="how cache hits are validated")
+    p.add_argument("--set", dest="sets", action="append", default=[], metavar="NODE.PARAM=VALUE",
+                   help="override a parameter (repeatable)")
+    p.add_argument("--params", metavar="FILE.toml", help="parameter overrides as [node] tables")
+    p.add_argument("--scheduler", choices=("sync", "threads", "processes"), help="local Dask scheduler")
+    p.add_argument("--workers", type=int, help="worker count for threads/processes (default: all cores)")
+    p.add_argument("--cluster", metavar="local:N", help="start a dask.distributed LocalCluster of N workers")
+    p.add_argument("--address", metavar="tcp://HOST:PORT", help="use an existing dask.distributed scheduler")
+    p.add_argument("--json", action="store_true", help="print a JSON summary on standard output")
+    p.add_argument("--quiet", action="store_true", help="plain log lines instead of a progress bar")
+
+
+def _storage_options(args: argparse.Namespace) -> dict[str, Any]:
+    options: dict[str, Any] = {}
+    for text in args.storage_option:
+        key, sep, value = text.partition("=")
+        if not sep:
+            raise S2SError(f"expected --storage-option KEY=VALUE, got {text!r}")
+        options[key] = value
+    return options
+
+
+def _store(args: argparse.Namespace) -> Store:
+    return Store(args.store, _storage_options(args), verify=args.verify)
+
+
+def _scheduler(args: argparse.Namespace) -> Scheduler:
+    return Scheduler.from_options(args.scheduler, args.cluster, args.address, args.workers)
+
+
+def _print_summary(summary: dict[str, Any], run_id: str, stream: Any = sys.stderr) -> None:
+    counts = ", ".join(f"{k} {summary[k]}" for k in ("computed", "cached", "cutoff", "failed", "skipped"))
+    stream.write(f"s2s: run {run_id}: {summary['nodes']} executions: {counts} in {summary['wall_s']:.2f} s\n")
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    job = _job(args.pipeline)
+    record = run(job, _store(args), overrides_from(args.sets, args.params), scheduler=_scheduler(args),
+                 progress=not args.json or sys.stderr.isatty(), bar=False if args.quiet else None)
+    summary = record["summary"]
+    refs_lines = failure_lines(_Refs(record["executions"]))
+    for line in refs_lines:
+        print(line, file=sys.stderr)
+    _print_summary(summary, record["run_id"])
+    if args.json:
+        print(json.dumps({**summary, "run_id": record["run_id"]}, indent=2))
+    return 1 if summary["failed"] else 0
+
+
+class _Refs(list):
+    """Execution entries of a run record, shaped like Refs for :func:`failure_lines`."""
+
+    def __init__(self, entries: list[dict[str, Any]]) -> None:
+        super().__init__(argparse.Namespace(**e) for e in entries)
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    from .plan import plan
+
+    result = plan(_job(args.pipeline), _store(args), overrides_from(args.sets, args.params))
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    print(f"{result['nodes']} executions: {result['cached']} cached, {result['computed']} would run")
+    by_reason: dict[tuple[str, str], int] = {}
+    for entry in result["would_run"]:
+        by_reason[entry["node"], entry["reason"]] = by_reason.get((entry["node"], entry["reason"]), 0) + 1
+    for (node_name, reason), count in by_reason.items():
+        print(f"  run {node_name} x{count}: {reason}")
+    return 0
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from .sweep import sweep
+
+    job = _job(args.pipeline)
+    rows = sweep(job, _store(args), args.sets, overrides_from((), args.params), scheduler=_scheduler(args),
+                 progress=not args.json)
+    if args.json:
+        print(json.dumps(rows, indent=2))
+    else:
+        metric_names = sorted({k for r in rows for k in r["metrics"]})
+        header = ["point", "computed", "cached", "cutoff", "failed", "wall_s", *metric_names]
+        table = [[", ".join(f"{k}={v}" for k, v in r["point"].items()), *(str(r[c]) for c in header[1:6]),
+                  *(_fmt(r["metrics"].get(m)) for m in metric_names)] for r in rows]
+        widths = [max(len(h), *(len(row[i]) for row in table)) for i, h in enumerate(header)]
+        print("  ".join(h.ljust(w) for h, w in zip(header, widths)))
+        for row in table:
+            print("  ".join(c.ljust(w) for c, w in zip(row, widths)))
+    return 1 if any(r["failed"] for r in rows) else 0
+
+
+def _fmt(value: Any) -> str:
+    return f"{value:.6g}" if isinstance(value, float) else str(value)
+
+
+def cmd_gc(args: argparse.Namespace) -> int:
+    from .gc import collect
+
+    freed = collect(_store(args), keep_runs=args.keep_runs, dry_run=args.dry_run)
+    if args.json:
+        print(json.dumps(freed, indent=2))
+    else:
+        verb = "would free" if args.dry_run else "freed"
+        print(f"{verb} {freed['objects']} artifacts ({freed['bytes'] / 2**20:.2f} MiB), {freed['keys']} keys, "
+              f"{freed['runs']} run records, {freed['tmp']} stale temporary writes; kept {freed['kept_runs']} runs")
+    return 0
+
+
+def cmd_runs(args: argparse.Namespace) -> int:
+    store = _store(args)
+    rows = []
+    for run_id in store.run_ids():
+        record = store.read_run(run_id) or {}
+        s = record.get("summary", {})
+        rows.append({"run_id": run_id, "pipeline": record.get("pipeline"), "scheduler": record.get("scheduler"),
+                     **{k: s.get(k) for k in ("nodes", "computed", "cached", "cutoff", "failed", "wall_s")}})
+    if args.json:
+        print(json.dumps(rows, indent=2))
+    else:
+        for r in rows:
+            print(f"{r['run_id']}  {r['pipeline']:<14} {r['nodes']:>6} executions  computed {r['computed']:>5}  "
+                  f"cached {r['cached']:>5}  cutoff {r['cutoff']:>5}  failed {r['failed']:>3}  {r['wall_s']:.2f} s")
+    return 0
+
+
+def cmd_nodes(args: argparse.Namespace) -> int:
+    job = _job(args.pipeline)
+    table = declared(job)
+    defaults = resolve(job, {})
+    entries = []
+    for name in [*job.pipeline.order, "items"]:
+        n = job.pipeline.nodes.get(name)
+        entries.append({
+            "name": name,
+            "inputs": list(n.inputs) if n else [],
+            "outputs": list(n.outputs) if n else list(job.pipeline.sources),
+            "fan_in": bool(n and n.fan_in),
+            "dataset_level": bool(n and job.pipeline.is_global[name]),
+            "version": n.version if n else None,
+            "doc": n.doc if n else (job.items.__doc__ or "").strip().split("\n")[0],
+            "params": [{"name": p.name, "type": p.type_name(), "default": defaults[name][p.name], "doc": p.doc}
+                       for p in table[name].values()],
+        })
+    if args.json:
+        print(json.dumps(entries, indent=2, default=str))
+        return 0
+    for e in entries:
+        print(f"{e['name']}({', '.join(e['inputs'])}) -> {', '.join(e['outputs'])}"
+              f"{'  [fan-in]' if e['fan_in'] else ''}  {e['doc']}")
+        for p in e["params"]:
+            print(f"    {p['name']}: {p['type']} = {p['default']!r}  {p['doc']}")
+    return 0
+
+
+def cmd_pipelines(args: argparse.Namespace) -> int:
+    from pipelines.registry import DEFAULT, JOBS
+
+    for name, factory in JOBS.items():
+        job = factory()
+        print(f"{name}{' (default)' if name == DEFAULT else ''}: {job.doc}")
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from .bench import bench_engine
+
+    if args.what != "engine":
+        raise S2SError(f"expected a benchmark in ['engine'], got {args.what!r}")
+    result = bench_engine(_job("engine-bench"), scheduler=_scheduler(args))
+    print(json.dumps(result, indent=2) if args.json else "\n".join(f"{k}: {v}" for k, v in result.items()))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="s2s", description="Strokes2Surface as a cached dataflow graph")
+    sub = parser.add_subparsers(dest="command", required=True)
+    for name, func, helptext in (
+        ("run", cmd_run, "run a pipeline (cached)"),
+        ("demo", cmd_run, "run the whole default job on the embedded default data"),
+        ("plan", cmd_plan, "show what a run would compute and why, computing nothing"),
+        ("sweep", cmd_sweep, "run once per value of swept parameters (--set N.P=v1,v2)"),
+    ):
+        p = sub.add_parser(name, help=helptext)
+        _common(p, pipeline=name != "demo")
+        p.set_defaults(func=func, pipeline=None)
+    p = sub.add_parser("gc", help="remove artifacts unreachable from the last K runs")
+    _common(p, pipeline=False)
+    p.add_argument("--keep-runs", type=int, default=5)
+    p.add_argument("--dry-run", action="store_true")
+    p.set_defaults(func=cmd_gc)
+    p = sub.add_parser("runs", help="list past runs")
+    _common(p, pipeline=False)
+    p.set_defaults(func=cmd_runs)
+    p = sub.add_parser("nodes", help="list nodes with inputs, outputs and parameters")
+    p.add_argument("pipeline", nargs="?")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_nodes)
+    p = sub.add_parser("pipelines", help="list runnable pipelines")
+    p.set_defaults(func=cmd_pipelines)
+    p = sub.add_parser("bench", help="benchmarks that print measured figures")
+    p.add_argument("what", choices=["engine"])
+    _common(p, pipeline=False)
+    p.set_defaults(func=cmd_bench)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except S2SError as exc:
+        print(f"s2s: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

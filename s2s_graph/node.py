@@ -1,0 +1,182 @@
+"""Node declarations: a pure function plus its name, inputs, outputs, parameters, version.
+
+Declaring a node never wraps or alters the function: ``node(f, …).func is f``, so unit
+tests call the stage function directly. Parameters are read from the function itself:
+every keyword-only argument with a default is a parameter; its type comes from the
+annotation and its doc from the numpydoc ``Parameters`` section.
+"""
+from __future__ import annotations
+
+import dataclasses
+import inspect
+import re
+import typing
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from .errors import PipelineError
+from .hashing import fingerprint
+
+_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+@dataclass(frozen=True)
+class Param:
+    """One declared parameter of a node."""
+
+    name: str
+    type: Any
+    default: Any
+    doc: str = ""
+
+    def type_name(self) -> str:
+        t = self.type
+        return t.__name__ if isinstance(t, type) else str(t).replace("typing.", "")
+
+
+@dataclass(frozen=True)
+class Node:
+    """A declared pipeline stage.
+
+    Attributes
+    ----------
+    func : callable
+        The pure stage function, unchanged.
+    name : str
+        Unique node name (defaults to the function name); used in ``--set NAME.PARAM=…``.
+    inputs : tuple of str
+        Artifact or source names, passed positionally in this order.
+    outputs : tuple of str
+        Output artifact names. With one name the return value is the artifact; with several
+        the return value is a dataclass (or tuple) whose fields of those names are stored
+        as separate artifacts.
+    fan_in : bool
+        Run once over all items: each per-item input arrives as ``{item_id: value}``.
+    version : str
+        Bump to invalidate cached results when code the fingerprint cannot see changes.
+    """
+
+    func: Callable[..., Any]
+    name: str
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    fan_in: bool = False
+    version: str = "1"
+    params: Mapping[str, Param] = field(default_factory=dict)
+    doc: str = ""
+    code: str = ""
+
+    def defaults(self) -> dict[str, Any]:
+        return {name: p.default for name, p in self.params.items()}
+
+    def split_outputs(self, result: Any) -> dict[str, Any]:
+        """Map the function's return value onto the declared output names."""
+        if len(self.outputs) == 1:
+            return {self.outputs[0]: result}
+        if isinstance(result, tuple) and not dataclasses.is_dataclass(result):
+            if len(result) != len(self.outputs):
+                raise PipelineError(
+                    f"node '{self.name}': expected {len(self.outputs)} outputs, got a tuple of {len(result)}"
+                )
+            return dict(zip(self.outputs, result))
+        try:
+            return {name: getattr(result, name) for name in self.outputs}
+        except AttributeError as exc:
+            raise PipelineError(
+                f"node '{self.name}': expected a result with fields {list(self.outputs)}, "
+                f"got {type(result).__name__}"
+            ) from exc
+
+
+def _param_docs(func: Callable[..., Any]) -> dict[str, str]:
+    """Parse the numpydoc ``Parameters`` section into {name: first line of its doc}."""
+    doc = inspect.getdoc(func) or ""
+    match = re.search(r"Parameters\n-+\n(.*?)(?:\n\S[^\n]*\n-+\n|\Z)", doc, re.S)
+    docs: dict[str, str] = {}
+    if not match:
+        return docs
+    current = None
+    for line in match.group(1).splitlines():
+        if line and not line.startswith(" "):
+            current = line.split(":")[0].strip()
+            docs[current] = ""
+        elif current and line.strip() and not docs[current]:
+            docs[current] = line.strip()
+    return docs
+
+
+def declared_params(func: Callable[..., Any]) -> dict[str, Param]:
+    """The keyword-only parameters (with defaults) of *func* as :class:`Param` objects."""
+    sig = inspect.signature(func)
+    try:
+        hints = typing.get_type_hints(func)
+    except Exception as exc:  # unresolvable annotation: a declaration error, say so
+        raise PipelineError(f"cannot resolve annotations of {func.__qualname__}: {exc}") from exc
+    docs = _param_docs(func)
+    params: dict[str, Param] = {}
+    for p in sig.parameters.values():
+        if p.kind is not inspect.Parameter.KEYWORD_ONLY:
+            continue
+        if p.default is inspect.Parameter.empty:
+            raise PipelineError(f"{func.__qualname__}: keyword-only parameter '{p.name}' needs a default")
+        params[p.name] = Param(p.name, hints.get(p.name, type(p.default)), p.default, docs.get(p.name, ""))
+    return params
+
+
+def node(
+    func: Callable[..., Any],
+    *,
+    inputs: str | Sequence[str] = (),
+    outputs: str | Sequence[str],
+    name: str | None = None,
+    fan_in: bool = False,
+    version: str = "1",
+) -> Node:
+    """Declare *func* as a pipeline node.
+
+    Parameters
+    ----------
+    func : callable
+        Pure function: data positional, parameters keyword-only with defaults.
+    inputs, outputs : str or sequence of str
+        Names of the artifacts (or sources) it reads and writes.
+    name : str, optional
+        Node name; the function name by default.
+    fan_in : bool
+        True for a node that runs once over all items.
+    version : str
+        Manual cache-busting version.
+    """
+    inputs_t = (inputs,) if isinstance(inputs, str) else tuple(inputs)
+    outputs_t = (outputs,) if isinstance(outputs, str) else tuple(outputs)
+    name = name or func.__name__
+    for label, names in (("node", (name,)), ("input", inputs_t), ("output", outputs_t)):
+        for n in names:
+            if not isinstance(n, str) or not _NAME.match(n):
+                raise PipelineError(f"node '{name}': expected {label} names to be identifiers, got {n!r}")
+    if not outputs_t:
+        raise PipelineError(f"node '{name}': expected at least one output, got none")
+    positional = [
+        p for p in inspect.signature(func).parameters.values()
+        if p.kind in (inspect.Parameter.POSITIONAL_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD)
+    ]
+    if len(positional) != len(inputs_t):
+        raise PipelineError(
+            f"node '{name}': expected {len(positional)} inputs for {func.__qualname__}"
+            f"({', '.join(p.name for p in positional)}), got {len(inputs_t)}: {list(inputs_t)}"
+        )
+    params = declared_params(func)
+    hints = typing.get_type_hints(func)
+    extra = [t for t in (hints.get("return"),) if isinstance(t, type)]
+    return Node(
+        func=func,
+        name=name,
+        inputs=inputs_t,
+        outputs=outputs_t,
+        fan_in=fan_in,
+        version=str(version),
+        params=params,
+        doc=(inspect.getdoc(func) or "").split("\n\n")[0].replace("\n", " "),
+        code=fingerprint(func, extra),
+    )

@@ -1,0 +1,167 @@
+"""Pipelines: explicit wiring of nodes, validated when built.
+
+A pipeline maps over *items* (sketches): every node runs once per item, except the
+dataset-level ("global") nodes, which run once — a ``fan_in`` node receives each per-item
+input as ``{item_id: value}``, and a node whose inputs are all dataset-level is itself
+dataset-level. Per-item nodes may read dataset-level artifacts (a trained classifier).
+Sources are the per-item inputs the engine provides (a sketch file's bytes, a literal).
+"""
+from __future__ import annotations
+
+import graphlib
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import fsspec
+
+from .errors import PipelineError, close_matches
+from .hashing import digest, hash_value
+from .node import Node, Param, declared_params
+
+
+# ---------------------------------------------------------------------------- source values
+@dataclass(frozen=True)
+class Value:
+    """A literal JSON-like source value (a seed, a simulator spec)."""
+
+    value: Any
+
+    def content_hash(self) -> str:
+        return hash_value({"value": self.value})
+
+    def load(self) -> Any:
+        return self.value
+
+
+@dataclass(frozen=True)
+class File:
+    """A source file at any fsspec URL; nodes receive its bytes (nodes never open files)."""
+
+    url: str
+    storage_options: Mapping[str, Any] = field(default_factory=dict)
+
+    def read(self) -> bytes:
+        with fsspec.open(self.url, "rb", **dict(self.storage_options)) as fh:
+            return fh.read()
+
+    def content_hash(self) -> str:
+        return digest(self.read())
+
+    def load(self) -> bytes:
+        return self.read()
+
+
+SourceValue = Value | File
+Items = Mapping[str, Mapping[str, SourceValue]]
+
+
+# ---------------------------------------------------------------------------- pipeline
+class Pipeline:
+    """A validated DAG of nodes.
+
+    Parameters
+    ----------
+    nodes : sequence of Node
+        Built with :func:`s2s_graph.node.node`.
+    sources : sequence of str
+        Names of the per-item inputs the items provide.
+
+    Raises
+    ------
+    PipelineError
+        Duplicate node names or outputs, an input that is neither a source nor an output
+        (with close matches), an output named like a source, or a cycle.
+    """
+
+    def __init__(self, nodes: Sequence[Node], *, sources: Sequence[str] = ()) -> None:
+        self.sources: tuple[str, ...] = tuple(sources)
+        self.nodes: dict[str, Node] = {}
+        self.producer: dict[str, Node] = {}
+        for n in nodes:
+            if n.name in self.nodes:
+                raise PipelineError(f"duplicate node name '{n.name}'")
+            self.nodes[n.name] = n
+            for out in n.outputs:
+                if out in self.sources:
+                    raise PipelineError(f"node '{n.name}': output '{out}' has the name of a source")
+                if out in self.producer:
+                    raise PipelineError(
+                        f"duplicate output '{out}': produced by '{self.producer[out].name}' and '{n.name}'"
+                    )
+                self.producer[out] = n
+        known = [*self.sources, *self.producer]
+        for n in nodes:
+            for inp in n.inputs:
+                if inp not in self.sources and inp not in self.producer:
+                    raise PipelineError(
+                        f"node '{n.name}': unknown input '{inp}'{close_matches(inp, known)}; "
+                        f"expected a source ({', '.join(self.sources) or 'none'}) or a node output"
+                    )
+        sorter = graphlib.TopologicalSorter(
+            {n.name: {self.producer[i].name for i in n.inputs if i in self.producer} for n in nodes}
+        )
+        try:
+            self.order: tuple[str, ...] = tuple(sorter.static_order())
+        except graphlib.CycleError as exc:
+            raise PipelineError(f"cycle between nodes: {' -> '.join(exc.args[1])}") from exc
+        self.is_global: dict[str, bool] = {}
+        for name in self.order:
+            n = self.nodes[name]
+            upstream_global = [self.is_global[self.producer[i].name] for i in n.inputs if i in self.producer]
+            reads_items = any(i in self.sources for i in n.inputs) or not all(upstream_global)
+            self.is_global[name] = n.fan_in or (bool(n.inputs) and not reads_items)
+            if not n.inputs and not n.fan_in:
+                raise PipelineError(f"node '{name}': expected at least one input or fan_in=True, got neither")
+
+    def input_scope(self, node_name: str, input_name: str) -> str:
+        """``source``, ``item`` (per-item artifact), ``global``, or ``fan_in`` (dict over items)."""
+        n = self.nodes[node_name]
+        if input_name in self.sources:
+            return "fan_in" if self.is_global[node_name] else "source"
+        producer_global = self.is_global[self.producer[input_name].name]
+        if producer_global:
+            return "global"
+        return "fan_in" if self.is_global[node_name] else "item"
+
+    def downstream(self, node_name: str) -> set[str]:
+        """Names of every node that (transitively) reads an output of *node_name*."""
+        result: set[str] = set()
+        frontier = [node_name]
+        while frontier:
+            current = self.nodes[frontier.pop()]
+            for other in self.nodes.values():
+                if other.name not in result and any(self.producer.get(i) is current for i in other.inputs):
+                    result.add(other.name)
+                    frontier.append(other.name)
+        return result
+
+
+# ---------------------------------------------------------------------------- jobs
+@dataclass(frozen=True)
+class Job:
+    """A runnable pipeline: the DAG plus the function that lists its items.
+
+    ``items`` takes only keyword-only parameters (set as ``--set items.NAME=…``) and returns
+    ``{item_id: {source_name: Value | File}}``.
+    """
+
+    name: str
+    pipeline: Pipeline
+    items: Callable[..., Items]
+    doc: str = ""
+    metrics: str | None = None  #: a dataset-level JSON artifact whose scalars ``s2s sweep`` tabulates
+
+    def item_params(self) -> dict[str, Param]:
+        return declared_params(self.items)
+
+    def make_items(self, params: Mapping[str, Any]) -> dict[str, dict[str, SourceValue]]:
+        items = {str(k): dict(v) for k, v in self.items(**params).items()}
+        for item_id, sources in items.items():
+            missing = set(self.pipeline.sources) - set(sources)
+            if missing or "/" in item_id:
+                raise PipelineError(
+                    f"item '{item_id}': expected sources {sorted(self.pipeline.sources)} and no '/', "
+                    f"got {sorted(sources)}"
+                )
+        return items

@@ -1,0 +1,66 @@
+from __future__ import annotations
+
+import os
+import sys
+import uuid
+from pathlib import Path
+
+import pytest
+
+from pipelines.toy import toy_job
+from s2s_graph.executor import Scheduler, run
+from s2s_graph.store import Store
+
+REPO = Path(__file__).resolve().parents[1]
+SYNC = Scheduler("sync")
+
+
+@pytest.fixture
+def store(tmp_path: Path) -> Store:
+    return Store(str(tmp_path / "store"))
+
+
+@pytest.fixture(scope="session")
+def _toy_cold_store(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
+    path = tmp_path_factory.mktemp("toy-cold") / "store"
+    record = run_quiet(toy_job(), Store(str(path)))
+    return path, record
+
+
+@pytest.fixture
+def warm_store(_toy_cold_store, tmp_path: Path) -> Store:
+    """A store that already holds one default run of the toy job (a copy per test)."""
+    import shutil
+
+    source, _ = _toy_cold_store
+    shutil.copytree(source, tmp_path / "warm")
+    return Store(str(tmp_path / "warm"))
+
+
+@pytest.fixture
+def cold_record(_toy_cold_store) -> dict:
+    """The run record of the default toy run that filled ``warm_store``."""
+    return _toy_cold_store[1]
+
+
+@pytest.fixture
+def memory_store() -> Store:
+    return Store(f"memory://s2s-test-{uuid.uuid4().hex}")
+
+
+@pytest.fixture
+def job():
+    return toy_job()
+
+
+def run_quiet(job, store, overrides=None, scheduler=SYNC, **kw):
+    return run(job, store, overrides or {}, scheduler=scheduler, progress=False, **kw)
+
+
+def cli_env() -> dict[str, str]:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(REPO), env.get("PYTHONPATH", "")])
+    return env
+
+
+S2S = [sys.executable, "-m", "s2s_graph.cli"]

@@ -1,0 +1,76 @@
+from __future__ import annotations
+
+from typing import Literal
+
+import pytest
+
+from s2s_graph.errors import ParameterError
+from s2s_graph.params import coerce, overrides_from, resolve
+
+
+@pytest.mark.parametrize(
+    "value, annotation, expected",
+    [
+        ("3", int, 3),
+        (3, float, 3.0),
+        ("2.5", float, 2.5),
+        (True, bool, True),
+        ("[1, 2]", tuple[int, ...], (1, 2)),
+        ("1,2", tuple[int, ...], (1, 2)),
+        ("", tuple[int, ...], ()),
+        ("a", Literal["a", "b"], "a"),
+        (None, float | None, None),
+        (2, float | None, 2.0),
+    ],
+)
+def test_coerce(value, annotation, expected):
+    from s2s_graph.params import _literal
+
+    raw = _literal(value) if isinstance(value, str) and annotation is not str else value
+    assert coerce(raw, annotation, "n.p") == expected
+
+
+@pytest.mark.parametrize(
+    "value, annotation, match",
+    [
+        ("x", int, "n.p: expected an integer, got 'x'"),
+        (1.5, int, "expected an integer, got 1.5"),
+        (True, float, "expected a number, got True"),
+        (1, bool, "expected true or false, got 1"),
+        ("c", Literal["a", "b"], r"expected one of \['a', 'b'\], got 'c'"),
+        ((1, 2, 3), tuple[int, int], "expected 2 values, got 3"),
+    ],
+)
+def test_coerce_rejects(value, annotation, match):
+    with pytest.raises(ParameterError, match=match):
+        coerce(value, annotation, "n.p")
+
+
+@pytest.mark.parametrize(
+    "sets, match",
+    [
+        (["smoth.window=3"], r"unknown node 'smoth' \(did you mean 'smooth'"),
+        (["smooth.windw=3"], r"no parameter 'windw' \(did you mean 'window'"),
+        (["smooth.window=three"], "smooth.window: expected an integer, got 'three'"),
+        (["smooth=3"], "expected NODE.PARAM=VALUE"),
+    ],
+)
+def test_resolve_rejects_unknown_and_mistyped(job, sets, match):
+    with pytest.raises(ParameterError, match=match):
+        resolve(job, overrides_from(sets))
+
+
+def test_toml_and_set_merge(job, tmp_path):
+    toml = tmp_path / "p.toml"
+    toml.write_text("[smooth]\nwindow = 9\n[scale]\nfactor = 2\n")
+    params = resolve(job, overrides_from(["smooth.window=3"], str(toml)))
+    assert params["smooth"]["window"] == 3  # --set wins
+    assert params["scale"]["factor"] == 2.0 and isinstance(params["scale"]["factor"], float)
+    assert params["clip"]["max_abs"] == 100.0  # defaults fill the rest
+
+
+def test_bad_toml(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("smooth = 3\n")
+    with pytest.raises(ParameterError, match="expected a table"):
+        overrides_from((), str(bad))

@@ -221,16 +221,19 @@ class Store:
         marker = self.read_marker(content_hash)
         return sum(size for size, _ in marker["manifest"].values()) if marker else 0
 
-    def iter_objects(self) -> Iterator[str]:
-        """Content hashes of every object directory (committed or not)."""
-        base = self.path("objects")
+    def _two_level(self, top: str) -> Iterator[str]:
+        """Entry names under ``top/<prefix>/`` (the objects/ and keys/ fan-out)."""
         try:
-            prefixes = self.fs.ls(base, detail=False)
+            prefixes = self.fs.ls(self.path(top), detail=False)
         except FileNotFoundError:
             return
         for prefix in prefixes:
             for entry in self.fs.ls(prefix, detail=False):
                 yield entry.rstrip("/").rsplit("/", 1)[-1]
+
+    def iter_objects(self) -> Iterator[str]:
+        """Content hashes of every object directory (committed or not)."""
+        yield from self._two_level("objects")
 
     # ------------------------------------------------------------------ execution keys
     def get_key(self, key: str) -> dict[str, Any] | None:
@@ -241,16 +244,10 @@ class Store:
         self.write_bytes(self.key_path(key), canonical_json({**record, "key": key}))
 
     def iter_keys(self) -> Iterator[str]:
-        base = self.path("keys")
-        try:
-            prefixes = self.fs.ls(base, detail=False)
-        except FileNotFoundError:
-            return
-        for prefix in prefixes:
-            for entry in self.fs.ls(prefix, detail=False):
-                name = entry.rstrip("/").rsplit("/", 1)[-1]
-                if name.endswith(".json"):
-                    yield name.removesuffix(".json")
+        """Every execution key with a record."""
+        for name in self._two_level("keys"):
+            if name.endswith(".json"):
+                yield name.removesuffix(".json")
 
     # ------------------------------------------------------------------ run records
     def write_run(self, record: dict[str, Any]) -> None:

@@ -51,3 +51,17 @@ def test_bad_scheduler_options(options, match):
 
     with pytest.raises(S2SError, match=match):
         Scheduler.from_options(**options)
+
+
+@pytest.mark.slow
+def test_existing_cluster_by_address(job, tmp_path, cold_record):
+    from distributed import LocalCluster
+
+    from s2s_graph.store import Store
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        scheduler = Scheduler.from_options(address=cluster.scheduler_address)
+        record = run_quiet(job, Store(str(tmp_path / "s")), scheduler=scheduler)
+    assert record["scheduler"].startswith("distributed tcp://")
+    assert outputs(record) == outputs(cold_record)
+    assert record["summary"]["computed"] == 241

@@ -6,11 +6,12 @@ from collections.abc import Callable
 from s2s_graph.errors import PipelineError, close_matches
 from s2s_graph.pipeline import Job
 
+from .dataset import dataset_job
 from .engine_bench import engine_bench_job
 from .toy import toy_job
 
-JOBS: dict[str, Callable[[], Job]] = {"toy": toy_job, "engine-bench": engine_bench_job}
-DEFAULT = "toy"
+JOBS: dict[str, Callable[[], Job]] = {"dataset": dataset_job, "toy": toy_job, "engine-bench": engine_bench_job}
+DEFAULT = "dataset"
 
 
 def get_job(name: str | None = None) -> Job:

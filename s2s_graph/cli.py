@@ -194,12 +194,20 @@ def cmd_pipelines(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_bench(args: argparse.Namespace) -> int:
+def _bench_engine(args: argparse.Namespace) -> dict[str, Any]:
     from .bench import bench_engine
 
-    if args.what != "engine":
-        raise S2SError(f"expected a benchmark in ['engine'], got {args.what!r}")
-    result = bench_engine(_job("engine-bench"), scheduler=_scheduler(args))
+    return bench_engine(_job("engine-bench"), scheduler=_scheduler(args))
+
+
+#: Benchmarks by name: each takes the parsed arguments and returns measured figures.
+BENCHES: dict[str, Any] = {"engine": _bench_engine}
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    if args.what not in BENCHES:
+        raise S2SError(f"expected a benchmark in {sorted(BENCHES)}, got {args.what!r}")
+    result = BENCHES[args.what](args)
     print(json.dumps(result, indent=2) if args.json else "\n".join(f"{k}: {v}" for k, v in result.items()))
     return 0
 
@@ -230,8 +238,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_nodes)
     p = sub.add_parser("pipelines", help="list runnable pipelines")
     p.set_defaults(func=cmd_pipelines)
+    from pipelines.commands import register  # the domain commands (import, dataset, …)
+
+    register(sub, BENCHES, _common)
     p = sub.add_parser("bench", help="benchmarks that print measured figures")
-    p.add_argument("what", choices=["engine"])
+    p.add_argument("what", choices=sorted(BENCHES))
     _common(p, pipeline=False)
     p.set_defaults(func=cmd_bench)
     return parser

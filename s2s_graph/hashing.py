@@ -21,6 +21,8 @@ DIGEST_SIZE = 16
 
 #: Top-level packages whose source counts as "project code" for fingerprints.
 PROJECT_PACKAGES: tuple[str, ...] = ("nodes", "pipelines", "s2s_graph")
+_CONSTANT_TYPES = (str, int, float, bool, tuple, list, dict, frozenset)
+_MAX_CONSTANT_REPR = 100_000
 
 
 def digest(data: bytes) -> str:
@@ -85,10 +87,11 @@ def fingerprint(func: Callable[..., Any], extra: Iterable[Any] = ()) -> str:
 
     Walks the global names that *func*'s bytecode references (transitively): any function,
     class or module defined in a project package (``nodes``, ``pipelines``, ``s2s_graph``)
-    adds its source. Names reached only dynamically (``getattr`` with a computed string,
-    imports inside a function of a third-party module) are not seen: bump the node's
-    ``version`` when such a helper changes. *extra* objects (the declared artifact types)
-    are added the same way.
+    adds its source, and module-level constants of plain types (tuples, dicts, numbers,
+    strings) that the code reads add their ``repr``. Not seen: names reached only
+    dynamically (``getattr`` with a computed string), data files (a JSON Schema), and
+    third-party code: bump the node's ``version`` when such a dependency changes. *extra*
+    objects (the declared artifact types) are added the same way.
     """
     seen: dict[str, str] = {}
     stack: list[Any] = [func, *extra]
@@ -103,19 +106,25 @@ def fingerprint(func: Callable[..., Any], extra: Iterable[Any] = ()) -> str:
         seen[ident] = _source_of(obj)
         if isinstance(obj, types.ModuleType):
             continue  # the whole module's source is already included
-        targets: list[Any] = []
+        targets: list[tuple[str, Any]] = []
         if isinstance(obj, type):
             module = sys.modules.get(obj.__module__)
             namespace = vars(module) if module else {}
             for member in vars(obj).values():
                 fn = getattr(member, "__func__", member)
                 if isinstance(fn, types.FunctionType):
-                    targets.extend(namespace.get(n) for n in _code_names(fn.__code__))
+                    targets.extend((n, namespace.get(n)) for n in _code_names(fn.__code__))
         elif isinstance(obj, types.FunctionType):
-            targets.extend(obj.__globals__.get(n) for n in _code_names(obj.__code__))
-        for target in targets:
-            if target is not None and _is_project_object(target) and (
-                isinstance(target, (types.FunctionType, type, types.ModuleType))
-            ):
-                stack.append(target)
+            targets.extend((n, obj.__globals__.get(n)) for n in _code_names(obj.__code__))
+        for name, target in targets:
+            if target is None:
+                continue
+            if isinstance(target, (types.FunctionType, type, types.ModuleType)):
+                if _is_project_object(target):
+                    stack.append(target)
+            elif isinstance(target, _CONSTANT_TYPES):
+                # a module-level constant table the code reads (field lists, defaults)
+                text = repr(target)
+                if len(text) <= _MAX_CONSTANT_REPR:
+                    seen[f"{ident}:{name}"] = text
     return digest("\n".join(f"{k}\n{seen[k]}" for k in sorted(seen)).encode())

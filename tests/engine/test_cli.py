@@ -114,7 +114,7 @@ def test_runs_and_nodes(capsys, warm_store):
 
 
 def test_console_script_runs_in_a_subprocess(tmp_path):
-    result = subprocess.run([*S2S, "run", "--store", str(tmp_path / "s"), "--scheduler", "sync", "--set",
+    result = subprocess.run([*S2S, "run", "toy", "--store", str(tmp_path / "s"), "--scheduler", "sync", "--set",
                              "items.count=3", "--json", "--quiet"], env=cli_env(), capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert json.loads(result.stdout)["computed"] == 3 * 6 + 1

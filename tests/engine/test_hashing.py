@@ -94,3 +94,11 @@ def test_code_change_invalidates_node_and_descendants_only(fpkg, store):
     counts = by_node(record)
     assert counts["make_signal"]["cached"] == 4
     assert counts["stage"]["computed"] == counts["scale"]["computed"] == 4
+
+
+def test_fingerprint_sees_module_constants(fpkg):
+    body = "TABLE = {'a': 1}\n\ndef stage(x, *, k: int = 1):\n    return TABLE['a'] + x\n"
+    _write_package(fpkg, "def double(x):\n    return 2 * x\n", body)
+    first = fingerprint(_fresh_stage())
+    _write_package(fpkg, "def double(x):\n    return 2 * x\n", body.replace("'a': 1", "'a': 2"))
+    assert fingerprint(_fresh_stage()) != first

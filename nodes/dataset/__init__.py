@@ -1,0 +1,1 @@
+"""Dataset-level statistics of sketches (the paper's Table "Dataset statistics")."""

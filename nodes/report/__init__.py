@@ -1,0 +1,1 @@
+"""Renderings and reports (pure: they return bytes, the CLI writes them)."""

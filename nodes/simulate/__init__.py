@@ -1,0 +1,1 @@
+"""The MR.Sketch-like sketch simulator: archetypes (ground truth) and drawing behaviour."""

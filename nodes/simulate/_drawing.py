@@ -1,0 +1,90 @@
+"""Private helpers of ``simulate_sketch``: cameras, ray casting, stylus channels."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from nodes.canvas.canvas_point import canvas_point
+from nodes.canvas.cast_onto_canvas import cast_onto_canvas
+from nodes.tolerance import ZERO_LENGTH
+
+from .blueprint import Canvas
+from .style import Style
+
+
+@dataclass
+class DrawnStroke:
+    positions: np.ndarray  # (k, 3)
+    normals: np.ndarray  # (k, 3)
+    timestamps: np.ndarray  # (k,)
+    camera_position: np.ndarray  # (3,)
+    camera_rotation: np.ndarray  # (4,) x, y, z, w
+    canvas_id: int
+    canvas: Canvas
+
+
+def look_at(camera: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Unit quaternion (x, y, z, w) of a camera at *camera* looking at *target* (−z forward, +y up)."""
+    forward = target - camera
+    forward /= max(np.linalg.norm(forward), ZERO_LENGTH)
+    up = np.array([0.0, 0.0, 1.0]) if abs(forward[2]) < 0.95 else np.array([0.0, 1.0, 0.0])
+    right = np.cross(forward, up)
+    right /= np.linalg.norm(right)
+    true_up = np.cross(right, forward)
+    return Rotation.from_matrix(np.column_stack([right, true_up, -forward])).as_quat()
+
+
+def place_camera(points: np.ndarray, normals: np.ndarray, rng: np.random.Generator, scale: float) -> np.ndarray:
+    """A viewpoint in front of the drawn region, as a designer locks it before drawing."""
+    centre = points.mean(axis=0)
+    n = normals.mean(axis=0)
+    n /= max(np.linalg.norm(n), ZERO_LENGTH)
+    side = np.cross(n, [0.0, 0.0, 1.0] if abs(n[2]) < 0.9 else [1.0, 0.0, 0.0])
+    side /= np.linalg.norm(side)
+    tilt = rng.uniform(-0.35, 0.35)
+    direction = n * np.cos(tilt) + side * np.sin(tilt)
+    return centre + direction * scale * rng.uniform(1.2, 2.0)
+
+
+def draw_on_canvas(
+    uv: np.ndarray,
+    timestamps: np.ndarray,
+    home: Canvas,
+    drawn_on: Canvas,
+    canvas_id: int,
+    rng: np.random.Generator,
+    scale: float,
+    cube_side: tuple[int, float],
+) -> DrawnStroke | None:
+    """Lift a tablet path to 3D as MR.Sketch does: rays from the camera onto the canvas.
+
+    ``uv`` is in the coordinates of ``home`` (the face's own canvas); the rays are cast onto
+    ``drawn_on`` (the same surface, possibly another canvas placed on it). Samples whose ray
+    misses the canvas are lost, like pen samples off the canvas; None if fewer than 2 remain.
+    """
+    targets, target_normals = canvas_point(uv, home.type, home.transform, cube_side=cube_side[0], cube_sign=cube_side[1])
+    camera = place_camera(targets, target_normals, rng, scale)
+    points, normals, hit = cast_onto_canvas(camera, targets, drawn_on.type, drawn_on.transform)
+    if hit.sum() < 2:
+        return None
+    return DrawnStroke(points[hit], normals[hit], timestamps[hit], camera, look_at(camera, targets.mean(axis=0)),
+                       canvas_id, drawn_on)
+
+
+def stylus(timestamps: np.ndarray, style: Style, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Pressure (k,), tilt (k, 2) and twist (k,) of one stroke.
+
+    Drawn from the participant's distributions only — the stroke type plays no part, and
+    neither does the stroke's duration (a ramp at the ends would make short strokes, which
+    are mostly Shape strokes, lighter on average): a per-stroke level, a slow drift, noise.
+    """
+    k = len(timestamps)
+    tau = (timestamps - timestamps[0]) / max(timestamps[-1] - timestamps[0], ZERO_LENGTH)
+    level = style.pressure_mean + rng.normal(0, style.pressure_sd)
+    drift = 0.04 * np.sin(2 * np.pi * tau + rng.uniform(0, 2 * np.pi))
+    pressure = np.clip(level + drift + rng.normal(0, 0.02, k), 0.0, 1.0)
+    tilt = np.asarray(style.tilt_mean) + rng.normal(0, style.tilt_sd, 2) + rng.normal(0, 0.01, (k, 2))
+    twist = style.twist_mean + rng.normal(0, 0.05) + rng.normal(0, 0.005, k)
+    return pressure, tilt, twist

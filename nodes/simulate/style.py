@@ -1,0 +1,89 @@
+"""A participant's drawing habits (the per-person part of the behaviour model)."""
+from __future__ import annotations
+
+import zlib
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Style:
+    """Habits of one designer; every magnitude relative to inkWidth unless stated.
+
+    Stylus pressure and tilt are drawn per participant and are the same for Shape and
+    Scribble strokes (the paper found neither feature significant: p = 0.34 and 0.70).
+    """
+
+    width_frac: float  # Shape inkWidth as a fraction of the sketch scale
+    scribble_width_ratio: float  # Scribble inkWidth / Shape inkWidth
+    brush: int  # 0 ribbon, 1 sweep
+    lateral_dev: float  # low-frequency deviation, × inkWidth (0.2..0.6)
+    jitter: float  # high-frequency jitter, × inkWidth (0.05..0.1)
+    end_error: float  # max shortfall/overshoot at junctions, × inkWidth (<= 1.5)
+    hook_prob: float
+    split_prob: float  # an edge drawn as two strokes continuing each other
+    long_stroke_prob: float  # one stroke over 2-3 connected edges
+    two_canvas_prob: float  # a shared edge drawn partly on each face's canvas
+    scribble_share: float  # share of faces scribbled (0.7..1)
+    scribble_fill: tuple[float, float]  # fraction of a face a Scribble covers
+    scribble_pitch: float  # zig-zag pitch as a fraction of the face size (sqrt of its area)
+    shape_speed: float  # mean pen speed on Shape strokes, × scale per second
+    scribble_speed_ratio: float  # Scribble speed / Shape speed
+    sample_hz: float  # tablet sampling rate (60..240)
+    pressure_mean: float
+    pressure_sd: float
+    tilt_mean: tuple[float, float]  # radians
+    tilt_sd: float
+    twist_mean: float  # radians
+    interleave: float  # probability that a Scribble is drawn among the Shape strokes
+    colour_shape: tuple[float, float, float]
+    colour_scribble: tuple[float, float, float]
+    colour_noise: tuple[float, float, float]
+    face_tones: float  # 0, or the spread of a per-face tone added to the Scribble colour
+
+
+def participant_style(participant: str, *, seed: int = 0) -> Style:
+    """Draw the habits of *participant* (deterministic in participant and seed).
+
+    Parameters
+    ----------
+    participant : str
+        ``P01`` … ``P10``, ``E01``, ``E02`` (any string works).
+    seed : int
+        Dataset seed.
+    """
+    rng = np.random.default_rng([seed, zlib.crc32(participant.encode())])
+    palette = rng.uniform(0.0, 1.0, size=(3, 3))
+    distinct_colours = rng.uniform() < 0.7  # some use a distinct colour for Scribbles, some one colour
+    shape_colour = tuple(float(c) for c in palette[0])
+    scribble_colour = tuple(float(c) for c in (palette[1] if distinct_colours else palette[0]))
+    return Style(
+        width_frac=float(rng.uniform(0.0015, 0.004)),
+        scribble_width_ratio=float(rng.uniform(1.0, 1.6)),
+        brush=int(rng.uniform() < 0.5),
+        lateral_dev=float(rng.uniform(0.2, 0.6)),
+        jitter=float(rng.uniform(0.05, 0.1)),
+        end_error=float(rng.uniform(0.6, 1.5)),
+        hook_prob=float(rng.uniform(0.08, 0.22)),
+        split_prob=float(rng.uniform(0.15, 0.35)),
+        long_stroke_prob=float(rng.uniform(0.05, 0.15)),
+        two_canvas_prob=float(rng.uniform(0.1, 0.3)),
+        scribble_share=float(rng.uniform(0.7, 1.0)),
+        scribble_fill=(float(rng.uniform(0.4, 0.6)), float(rng.uniform(0.7, 0.9))),
+        scribble_pitch=float(rng.uniform(0.04, 0.12)),
+        shape_speed=float(rng.uniform(0.4, 1.0)),
+        scribble_speed_ratio=float(rng.uniform(1.6, 3.0)),
+        sample_hz=float(rng.choice([60.0, 120.0, 240.0])),
+        pressure_mean=float(rng.uniform(0.53, 0.57)),
+        pressure_sd=float(rng.uniform(0.12, 0.18)),
+        tilt_mean=(float(rng.uniform(-0.3, 0.3)), float(rng.uniform(-0.3, 0.3))),
+        tilt_sd=float(rng.uniform(0.15, 0.25)),
+        twist_mean=float(rng.uniform(-np.pi, np.pi)),
+        interleave=float(rng.uniform(0.0, 0.25)),
+        colour_shape=shape_colour,
+        colour_scribble=scribble_colour,
+        colour_noise=tuple(float(c) for c in palette[2]),
+        # many shade each face in its own tone, which sets Scribbles apart from their neighbours
+        face_tones=float(rng.uniform(0.15, 0.3)) if rng.uniform() < 0.6 else 0.0,
+    )

@@ -1,0 +1,1 @@
+"""The 4D sketch: its artifact types, the interchange format and the importers."""

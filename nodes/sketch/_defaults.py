@@ -1,0 +1,201 @@
+"""Helpers the sketch importers share: the default ink width and the checks of each stroke.
+
+The default-width rule lives here so the CASSIE history, ``.curves`` and OBJ importers (and
+the s2s reader, for a file without widths) apply the same one: sources that record no brush
+width get ``clip(0.01 * d, 0.01, 1.0)`` metres, ``d`` being the diagonal of the axis-aligned
+bounding box of all the sketch's vertices, unless the caller gives a width.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import PurePath
+from typing import Any
+
+import numpy as np
+
+from s2s_graph.errors import InputError
+
+from .model import INK_WIDTH_RANGE, STROKE_FIELDS, VERTEX_FIELDS, Sketch
+
+#: Fraction of the bounding-box diagonal used as the default ink width.
+_WIDTH_FRACTION = 0.01
+_WIDTH_RULE = "clip(0.01 * bounding-box diagonal, 0.01, 1.0) m"
+#: Every optional field (paper name), in the order the writer lists them.
+_OPTIONAL_FIELDS: tuple[str, ...] = (*VERTEX_FIELDS, *STROKE_FIELDS)
+
+
+def _default_width(positions: np.ndarray) -> float:
+    """Default ink width of a sketch whose source records none.
+
+    Parameters
+    ----------
+    positions : (m, 3) float64, metres
+        All vertices of the sketch (m >= 1).
+
+    Returns
+    -------
+    float, metres
+        ``clip(0.01 * d, 0.01, 1.0)`` with ``d`` the diagonal of the axis-aligned bounding
+        box of *positions* (the limits are :data:`~nodes.sketch.model.INK_WIDTH_RANGE`).
+    """
+    diagonal = float(np.linalg.norm(positions.max(axis=0) - positions.min(axis=0)))
+    return float(np.clip(_WIDTH_FRACTION * diagonal, *INK_WIDTH_RANGE))
+
+
+def _width_default(positions: np.ndarray, default_width: float | None, *, name: str) -> tuple[float, str]:
+    """The width to fill in and how it was chosen (the given *default_width* or the rule)."""
+    if default_width is None:
+        return _default_width(positions), _WIDTH_RULE
+    low, high = INK_WIDTH_RANGE
+    if isinstance(default_width, bool) or not isinstance(default_width, (int, float)) \
+            or not low <= default_width <= high:
+        raise InputError(f"expected default_width in [{low}, {high}] m, got {default_width!r}", file=name or None,
+                         field="inkWidth")
+    return float(default_width), "default_width parameter"
+
+
+def _sketch_id(name: str) -> str:
+    """The sketch id of a source file: its name without directory and last suffix."""
+    return PurePath(name).stem or "sketch"
+
+
+def _describe(value: Any, limit: int = 60) -> str:
+    """Short repr of a JSON value for an error message."""
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def _triage(
+    problems: list[tuple[int, str | None, str]],
+    ids: dict[int, Any],
+    *,
+    name: str,
+    skip_invalid_strokes: bool,
+) -> list[dict[str, Any]]:
+    """Raise for the first bad stroke, or list them all when they are to be skipped.
+
+    Parameters
+    ----------
+    problems : list of (stroke index, field, message)
+        At most one per stroke; the index is the stroke's position in the source file.
+    ids : dict of int to stroke id
+        Id of each stroke index (``None`` when the source gives none).
+
+    Returns
+    -------
+    list of dict
+        ``{"index", "id", "reason"}`` of every skipped stroke, in file order.
+    """
+    problems = sorted(problems, key=lambda p: p[0])
+    if problems and not skip_invalid_strokes:
+        index, field, message = problems[0]
+        raise InputError(message, file=name or None, stroke=index, field=field)
+    return [
+        {"index": index, "id": ids.get(index), "reason": f"field {field}: {message}" if field else message}
+        for index, field, message in problems
+    ]
+
+
+def _check_kept(indices: list[int], ids: list[int], skipped: list[dict[str, Any]], *, name: str) -> None:
+    """At least one stroke is left and stroke ids are unique."""
+    if not indices:
+        raise InputError(f"expected at least 1 valid stroke, got none ({len(skipped)} skipped)", file=name or None)
+    first: dict[int, int] = {}
+    for index, stroke_id in zip(indices, ids):
+        if stroke_id in first:
+            raise InputError(f"expected unique stroke ids, got id {stroke_id} also on stroke {first[stroke_id]}",
+                             file=name or None, stroke=index, field="id")
+        first[stroke_id] = index
+
+
+@dataclass(frozen=True)
+class _Stroke:
+    """One stroke as parsed from a polyline-only source, before its checks.
+
+    ``index`` is its position in the source, ``points`` its (k, 3) vertices as parsed, and
+    ``error`` a (field, message) problem the parser already found.
+    """
+
+    index: int
+    id: int | None
+    points: Any
+    creation_time: Any = None
+    error: tuple[str | None, str] | None = None
+
+
+def _polyline_problem(stroke: _Stroke, *, field: str, with_time: bool) -> tuple[str | None, str] | None:
+    """The (field, message) problem of *stroke*, or None: at least 2 finite (x, y, z) vertices."""
+    if stroke.error is not None:
+        return stroke.error
+    try:
+        points = np.asarray(stroke.points, dtype=np.float64)
+    except (TypeError, ValueError, OverflowError):
+        return field, f"expected numeric [x, y, z] vertices, got {_describe(stroke.points)}"
+    if points.size == 0:
+        points = points.reshape(0, 3)
+    if points.ndim != 2 or points.shape[1] != 3:
+        return field, f"expected vertices of shape (k, 3), got shape {points.shape}"
+    if len(points) < 2:
+        return field, f"expected at least 2 vertices, got {len(points)}"
+    bad = np.flatnonzero(~np.isfinite(points).all(axis=1))
+    if bad.size:
+        return field, f"expected finite coordinates, got {points[bad[0]].tolist()} at vertex {int(bad[0])}"
+    if with_time and not np.isfinite(stroke.creation_time):
+        return "creation_time", f"expected a finite creation time, got {stroke.creation_time!r}"
+    return None
+
+
+def _polyline_sketch(
+    strokes: list[_Stroke],
+    *,
+    name: str,
+    source_format: str,
+    default_width: float | None,
+    skip_invalid_strokes: bool,
+    points_field: str = "position",
+    with_time: bool = False,
+) -> Sketch:
+    """A :class:`Sketch` of positions only (plus creation times when *with_time*).
+
+    Every stroke is checked (at least 2 finite vertices); a bad one raises
+    :class:`InputError`, or is skipped and listed in ``meta["skipped_strokes"]`` when
+    *skip_invalid_strokes*; *points_field* is the source's name of the vertices in messages.
+    ``ink_width`` is filled with the default width, recorded in
+    ``meta["ink_width_default"]`` (and how it was chosen in ``meta["ink_width_rule"]``).
+    """
+    problems = []
+    for stroke in strokes:
+        problem = _polyline_problem(stroke, field=points_field, with_time=with_time)
+        if problem is not None:
+            problems.append((stroke.index, *problem))
+    skipped = _triage(problems, {s.index: s.id for s in strokes}, name=name,
+                      skip_invalid_strokes=skip_invalid_strokes)
+    bad = {p[0] for p in problems}
+    kept = [s for s in strokes if s.index not in bad]
+    _check_kept([s.index for s in kept], [s.id for s in kept], skipped, name=name)
+
+    rows = [np.asarray(s.points, dtype=np.float64) for s in kept]
+    positions = np.concatenate(rows)
+    offsets = np.concatenate([[0], np.cumsum([len(r) for r in rows])]).astype(np.int64)
+    width, rule = _width_default(positions, default_width, name=name)
+    meta: dict[str, Any] = {
+        "source_format": source_format,
+        "file": name,
+        "units": "m",
+        "ink_width_default": width,
+        "ink_width_rule": rule,
+    }
+    if skip_invalid_strokes:
+        meta["skipped_strokes"] = skipped
+    present = dict.fromkeys(_OPTIONAL_FIELDS, False)
+    present["creationTime"] = with_time
+    return Sketch(
+        sketch_id=_sketch_id(name),
+        offsets=offsets,
+        positions=positions,
+        stroke_id=np.array([s.id for s in kept], dtype=np.int64),
+        ink_width=np.full(len(kept), width, dtype=np.float64),
+        present=present,
+        meta=meta,
+        creation_time=np.array([s.creation_time for s in kept], dtype=np.float64) if with_time else None,
+    )

@@ -1,0 +1,94 @@
+"""Import a sketch file of any supported format: s2s JSON, CASSIE history, ``.curves``, OBJ polylines."""
+from __future__ import annotations
+
+import json
+from pathlib import PurePath
+from typing import Any
+
+from s2s_graph.errors import InputError, close_matches
+
+from ._defaults import _describe
+from .model import Sketch
+from .read_cassie_history import read_cassie_history
+from .read_curves import read_curves
+from .read_obj_polylines import read_obj_polylines
+from .read_s2s_json import _FORMAT, read_s2s_json
+
+_FORMATS = ("auto", "s2s", "cassie", "curves", "obj")
+_SUFFIXES = {".curves": "curves", ".obj": "obj"}
+_EXPECTED = (f"an s2s JSON object with \"format\": \"{_FORMAT}\", a CASSIE sketch_history JSON list of "
+             "strokes with \"input_samples\", a .curves file or an .obj file")
+
+
+def import_sketch(
+    data: bytes,
+    name: str,
+    *,
+    format: str = "auto",
+    default_width: float | None = None,
+    skip_invalid_strokes: bool = False,
+) -> Sketch:
+    """Read *data* with the reader of its format.
+
+    Parameters
+    ----------
+    data : bytes
+        The file's content.
+    name : str
+        The file's name (a data input: the engine passes it beside the bytes); it selects
+        the format by suffix and appears in error messages and ``meta["file"]``.
+    format : {"auto", "s2s", "cassie", "curves", "obj"}
+        ``auto`` picks ``curves`` / ``obj`` by the suffix of *name*; otherwise the content
+        must be JSON: an object with ``"format": "s2s sketch v1"`` is ``s2s``, a list of
+        objects with ``input_samples`` is a CASSIE sketch history (``cassie``).
+    default_width : float, optional
+        Ink width in metres for sources that record none (see the readers); by default
+        ``clip(0.01 * d, 0.01, 1.0)`` metres, ``d`` the bounding-box diagonal of the sketch.
+    skip_invalid_strokes : bool
+        Drop invalid strokes and list them in ``meta["skipped_strokes"]`` instead of raising.
+
+    Returns
+    -------
+    Sketch
+        As returned by :func:`~nodes.sketch.read_s2s_json.read_s2s_json`,
+        :func:`~nodes.sketch.read_cassie_history.read_cassie_history`,
+        :func:`~nodes.sketch.read_curves.read_curves` or
+        :func:`~nodes.sketch.read_obj_polylines.read_obj_polylines`.
+
+    Raises
+    ------
+    InputError
+        An unknown *format*, content of no supported format, or the reader's error.
+    """
+    if format not in _FORMATS:
+        raise InputError(f"expected format in {'|'.join(_FORMATS)}, got {format!r}{close_matches(format, _FORMATS)}",
+                         file=name or None)
+    chosen = _detect(data, name) if format == "auto" else format
+    # Named here, not in a module-level table, so the engine's code fingerprint reaches the readers.
+    reader = {"s2s": read_s2s_json, "cassie": read_cassie_history, "curves": read_curves,
+              "obj": read_obj_polylines}[chosen]
+    return reader(data, name=name, default_width=default_width, skip_invalid_strokes=skip_invalid_strokes)
+
+
+def _detect(data: bytes, name: str) -> str:
+    suffix = PurePath(name).suffix.lower()
+    if suffix in _SUFFIXES:
+        return _SUFFIXES[suffix]
+    try:
+        document: Any = json.loads(data)
+    except (UnicodeDecodeError, ValueError) as exc:
+        raise InputError(f"expected {_EXPECTED}, got content that is not JSON ({exc})", file=name or None) from exc
+    if isinstance(document, dict) and document.get("format") == _FORMAT:
+        return "s2s"
+    if isinstance(document, list) and document and all(
+        isinstance(item, dict) and "input_samples" in item for item in document
+    ):
+        return "cassie"
+    if isinstance(document, dict):
+        got = f"a JSON object with \"format\": {_describe(document['format'])}" if "format" in document else (
+            f"a JSON object with keys {sorted(document)[:6]}")
+    elif isinstance(document, list):
+        got = "a JSON list that is not of CASSIE strokes with \"input_samples\""
+    else:
+        got = f"a JSON {type(document).__name__}"
+    raise InputError(f"expected {_EXPECTED}, got {got}", file=name or None)

@@ -1,0 +1,112 @@
+"""Import a CASSIE ``sketch_history/*.json`` file (Yu et al., CHI 2021) as a :class:`Sketch`."""
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from s2s_graph.errors import InputError
+
+from ._defaults import _describe, _polyline_sketch, _Stroke
+from .model import Sketch
+
+
+def read_cassie_history(
+    data: bytes,
+    *,
+    name: str = "",
+    default_width: float | None = None,
+    skip_invalid_strokes: bool = False,
+) -> Sketch:
+    """Read the strokes of a CASSIE sketch history that were never deleted.
+
+    The file is a JSON list of strokes ``{"id", "input_samples": [[x, y, z], ...],
+    "curve_type", "ctrl_pts", "creation_time", "deletion_time"}``. Strokes whose
+    ``deletion_time`` is not ``null`` are left out; the rest keep their file order.
+
+    Parameters
+    ----------
+    data : bytes
+        The file's content (UTF-8 JSON).
+    name : str
+        File name, used in error messages, ``meta["file"]`` and the sketch id (its stem).
+    default_width : float, optional
+        Ink width in metres for every stroke. CASSIE records no width; without this,
+        ``clip(0.01 * d, 0.01, 1.0)`` metres is used, ``d`` being the diagonal of the
+        axis-aligned bounding box of all kept vertices.
+    skip_invalid_strokes : bool
+        Drop strokes that fail their checks (fewer than 2 samples, non-finite or non-numeric
+        values, missing keys) and list them in ``meta["skipped_strokes"]`` as
+        ``{"index", "id", "reason"}`` (index in the file's list) instead of raising.
+
+    Returns
+    -------
+    Sketch
+        ``positions`` (m, 3) float64 metres from ``input_samples``; ``stroke_id`` (n,) int64
+        the CASSIE ids; ``creation_time`` (n,) float64 seconds. No per-vertex timestamps,
+        pressure, tilt, twist, normals, colour, brush, canvas, camera or label: those are
+        ``None`` and ``present[...]`` is False, as is ``present["inkWidth"]`` (the width is
+        the default, recorded in ``meta["ink_width_default"]``). ``meta`` also holds
+        ``source_format = "cassie-history"``, ``file`` and ``units = "m"``.
+
+    Raises
+    ------
+    InputError
+        Invalid JSON, not a list of stroke objects, a bad stroke (unless skipped), no valid
+        stroke left, duplicate stroke ids; the message names the file, stroke and field.
+    """
+    try:
+        document = json.loads(data)
+    except (UnicodeDecodeError, ValueError) as exc:
+        raise InputError(f"expected a CASSIE sketch history (JSON), got invalid JSON: {exc}", file=name or None) from exc
+    if not isinstance(document, list):
+        raise InputError(f"expected a JSON list of CASSIE strokes, got {type(document).__name__}", file=name or None)
+    strokes = [_parse(index, item, name=name) for index, item in enumerate(document)]
+    return _polyline_sketch(
+        [s for s in strokes if s is not None],
+        name=name,
+        source_format="cassie-history",
+        default_width=default_width,
+        skip_invalid_strokes=skip_invalid_strokes,
+        points_field="input_samples",
+        with_time=True,
+    )
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _parse(index: int, item: Any, *, name: str) -> _Stroke | None:
+    """One history entry as a stroke to check, or None if it was deleted."""
+    if not isinstance(item, dict):
+        return _Stroke(index, None, None, error=(None, f"expected a stroke object, got {_describe(item)}"))
+    stroke_id = item.get("id")
+    if not isinstance(stroke_id, int) or isinstance(stroke_id, bool):
+        return _Stroke(index, None, None, error=("id", f"expected an integer id, got {_describe(stroke_id)}"))
+    for key in ("input_samples", "creation_time", "deletion_time"):
+        if key not in item:
+            return _Stroke(index, stroke_id, None, error=(key, f"expected key {key!r}, got keys {sorted(item)}"))
+    deletion = item["deletion_time"]
+    if deletion is not None and not _is_number(deletion):
+        return _Stroke(index, stroke_id, None,
+                       error=("deletion_time", f"expected a number or null, got {_describe(deletion)}"))
+    if deletion is not None:
+        return None
+    created = item["creation_time"]
+    if not _is_number(created):
+        return _Stroke(index, stroke_id, None,
+                       error=("creation_time", f"expected a number, got {_describe(created)}"))
+    samples = item["input_samples"]
+    if not isinstance(samples, list):
+        return _Stroke(index, stroke_id, None,
+                       error=("input_samples", f"expected a list of [x, y, z], got {_describe(samples)}"))
+    for k, sample in enumerate(samples):
+        if not (isinstance(sample, list) and len(sample) == 3 and all(_is_number(c) for c in sample)):
+            message = f"expected [x, y, z] numbers at sample {k}, got {_describe(sample)}"
+            return _Stroke(index, stroke_id, None, error=("input_samples", message))
+    try:
+        created = float(created)
+    except OverflowError:
+        return _Stroke(index, stroke_id, None,
+                       error=("creation_time", f"expected a float64, got {_describe(created)}"))
+    return _Stroke(index, stroke_id, samples, creation_time=created)

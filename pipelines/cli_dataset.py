@@ -1,0 +1,210 @@
+"""``s2s dataset build | synth | stats | export | preview`` and ``s2s bench dataset``."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from typing import Any
+
+from s2s_graph.errors import S2SError
+from s2s_graph.executor import Scheduler, run
+from s2s_graph.store import Store
+
+from .dataset import dataset_job
+
+DEFAULT_NAME = "mrsketch47"
+#: Share of Shape / Scribble strokes in a synthetic sketch (the dataset's overall split).
+SYNTH_SPLIT = (2428 / 4284, 1753 / 4284)
+
+
+def _variant(store: Store, name: str) -> dict[str, Any]:
+    record = store.read_json(store.path("datasets", f"{name}.json"))
+    if record is None:
+        if name == DEFAULT_NAME:
+            return {"name": name, "seed": 0, "noise_scale": 1.0}
+        raise S2SError(f"dataset '{name}' is not built in {store.url}: run `s2s dataset build --name {name}`")
+    return record
+
+
+def _overrides(variant: dict[str, Any]) -> dict[str, dict[str, Any]]:
+    return {"simulate_sketch": {"seed": variant["seed"], "noise_scale": variant["noise_scale"]}}
+
+
+def _store(args: argparse.Namespace) -> Store:
+    return Store(args.store, verify=args.verify)
+
+
+def _scheduler(args: argparse.Namespace) -> Scheduler:
+    return Scheduler.from_options(args.scheduler, args.cluster, args.address, args.workers)
+
+
+def _run_variant(args: argparse.Namespace, variant: dict[str, Any], *, progress: bool = True) -> tuple[Store, dict]:
+    store = _store(args)
+    record = run(dataset_job(), store, _overrides(variant), scheduler=_scheduler(args), progress=progress,
+                 bar=False if getattr(args, "quiet", False) else None)
+    return store, record
+
+
+def _artifact(store: Store, record: dict, item: str, name: str) -> Any:
+    for e in record["executions"]:
+        if e["item"] == item and name in e["outputs"]:
+            return store.load(e["outputs"][name])
+    failed = [e for e in record["executions"] if e["item"] == item and e["status"] == "failed"]
+    raise S2SError(f"no '{name}' for {item}: {failed[0]['error'] if failed else 'unknown sketch id'}")
+
+
+def _print_table(table: dict[str, Any]) -> None:
+    print(f"{'':<12} {'Sketches':>8}  Strokes (Shape / Scribble / Noise)")
+    for row in [*table["modes"], {"mode": "sum", **table["sum"]}]:
+        print(f"{row['mode']:<12} {row['sketches']:>8}  {row['strokes']} ({row['shape']} / {row['scribble']} / {row['noise']})")
+
+
+def cmd_build(args: argparse.Namespace) -> int:
+    variant = {"name": args.name, "seed": args.seed, "noise_scale": args.noise_scale}
+    store, record = _run_variant(args, variant)
+    summary = record["summary"]
+    for e in record["executions"]:
+        if e["status"] == "failed":
+            print(f"FAILED item={e['item']} node={e['node']}: {e['error']}", file=sys.stderr)
+    store.write_bytes(store.path("datasets", f"{args.name}.json"), json.dumps({**variant, "run_id": record["run_id"]}).encode())
+    print(f"s2s: dataset {args.name}: {summary['nodes']} executions: computed {summary['computed']}, "
+          f"cached {summary['cached']}, failed {summary['failed']} in {summary['wall_s']:.1f} s", file=sys.stderr)
+    if not summary["failed"]:
+        _print_table(_artifact(store, record, "*", "dataset_stats"))
+    return 1 if summary["failed"] else 0
+
+
+def cmd_stats(args: argparse.Namespace) -> int:
+    store = _store(args)
+    _, record = _run_variant(args, _variant(store, args.name), progress=not args.json)
+    table = _artifact(store, record, "*", "dataset_stats")
+    if args.json:
+        print(json.dumps(table, indent=2))
+    else:
+        _print_table(table)
+        for r in table["sketches"]:
+            print(f"  {r['id']:<8} {r['mode']:<12} {r['archetype']:<18} {r['strokes']:>4} "
+                  f"({r['shape']} / {r['scribble']} / {r['noise']})  scale {r['scale']:.1f} m")
+    return 0
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    from nodes.sketch.write_s2s_json import write_s2s_json
+
+    store = _store(args)
+    _, record = _run_variant(args, _variant(store, args.name))
+    os.makedirs(args.dir, exist_ok=True)
+    items = record["items"]
+    for item in items:
+        with open(os.path.join(args.dir, f"{item}.json"), "wb") as fh:
+            fh.write(write_s2s_json(_artifact(store, record, item, "sketch")))
+    print(f"s2s: wrote {len(items)} sketches to {args.dir}", file=sys.stderr)
+    return 0
+
+
+def cmd_preview(args: argparse.Namespace) -> int:
+    from nodes.report.render_preview import render_preview
+
+    store = _store(args)
+    _, record = _run_variant(args, _variant(store, args.name), progress=False)
+    png = render_preview(_artifact(store, record, args.id, "sketch"))
+    with open(args.output, "wb") as fh:
+        fh.write(png)
+    print(f"s2s: wrote {args.output}", file=sys.stderr)
+    return 0
+
+
+def synth_spec(archetype: str, strokes: int, *, seed: int, scale: float | None = None) -> dict[str, Any]:
+    """A simulator spec of about *strokes* strokes, the complexity chosen to fit the Shape count."""
+    import numpy as np
+
+    from nodes.simulate.archetypes import ARCHETYPES
+
+    if archetype not in ARCHETYPES:
+        raise S2SError(f"expected an archetype in {sorted(ARCHETYPES)}, got {archetype!r}")
+    if not 3 <= strokes <= 10_000:
+        raise S2SError(f"expected 3 <= strokes <= 10000, got {strokes}")
+    shape = max(int(round(strokes * SYNTH_SPLIT[0])), 1)
+    scribble = int(round(strokes * SYNTH_SPLIT[1]))
+    noise = strokes - shape - scribble
+    scale = scale or 6.0 * max(1.0, (strokes / 100) ** 0.5)
+    complexity = 1
+    for c in range(1, 200):
+        try:
+            bp = ARCHETYPES[archetype](np.random.default_rng(seed), scale=scale, complexity=c)
+        except ValueError:  # past the archetype's largest complexity
+            break
+        if len(bp.edges) * 1.5 > shape:
+            break
+        complexity = c
+    return {"id": f"synth_{archetype}_{strokes}", "participant": "S01", "mode": "synthetic", "archetype": archetype,
+            "complexity": complexity, "scale": scale, "shape": shape, "scribble": scribble, "noise": noise}
+
+
+def cmd_synth(args: argparse.Namespace) -> int:
+    from nodes.simulate.simulate_sketch import simulate_sketch
+    from nodes.sketch.write_s2s_json import write_s2s_json
+
+    spec = synth_spec(args.archetype, args.strokes, seed=args.seed, scale=args.scale)
+    sketch = simulate_sketch(spec, seed=args.seed, noise_scale=args.noise_scale)
+    with open(args.output, "wb") as fh:
+        fh.write(write_s2s_json(sketch))
+    print(f"s2s: {args.output}: {sketch.n_strokes} strokes, {len(sketch.positions)} vertices, "
+          f"complexity {spec['complexity']}", file=sys.stderr)
+    return 0
+
+
+def add_dataset_command(sub: Any, common: Callable[..., None]) -> None:
+    parser = sub.add_parser("dataset", help="the simulated MR.Sketch-like dataset")
+    dsub = parser.add_subparsers(dest="dataset_command", required=True)
+    for name, func, helptext in (
+        ("build", cmd_build, "build the 47 sketches (cached)"),
+        ("stats", cmd_stats, "print the paper's dataset table, computed from the artifacts"),
+        ("export", cmd_export, "write the interchange JSON files"),
+        ("preview", cmd_preview, "draw one sketch from two viewpoints (PNG)"),
+    ):
+        p = dsub.add_parser(name, help=helptext)
+        common(p, pipeline=False)
+        p.add_argument("--name", default=DEFAULT_NAME, help="dataset variant name")
+        if name == "build":
+            p.add_argument("--seed", type=int, default=0)
+            p.add_argument("--noise-scale", type=float, default=1.0)
+        if name == "export":
+            p.add_argument("dir")
+        if name == "preview":
+            p.add_argument("id")
+            p.add_argument("-o", "--output", required=True)
+        p.set_defaults(func=func)
+    p = dsub.add_parser("synth", help="one synthetic sketch of about N strokes (scale tests)")
+    p.add_argument("--archetype", required=True)
+    p.add_argument("--strokes", type=int, required=True)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--scale", type=float, default=None, help="bounding-box diameter, metres")
+    p.add_argument("--noise-scale", type=float, default=1.0)
+    p.add_argument("-o", "--output", required=True)
+    p.set_defaults(func=cmd_synth)
+
+
+def bench_dataset(args: argparse.Namespace) -> dict[str, Any]:
+    """Build all 47 sketches cold into a fresh store and report the figures."""
+    with tempfile.TemporaryDirectory(prefix="s2s-bench-dataset-") as tmp:
+        store = Store(os.path.join(tmp, "store"))
+        scheduler = _scheduler(args)
+        t = time.perf_counter()
+        record = run(dataset_job(), store, _overrides({"seed": 0, "noise_scale": 1.0}), scheduler=scheduler, progress=False)
+        cold = time.perf_counter() - t
+        table = _artifact(store, record, "*", "dataset_stats")
+        seconds = [e["seconds"] for e in record["executions"] if e["node"] == "simulate_sketch"]
+    return {
+        "sketches": len(seconds),
+        "strokes": table["sum"]["strokes"],
+        "scheduler": scheduler.describe(),
+        "cold_s": round(cold, 2),
+        "simulate_s_per_sketch": {"mean": round(sum(seconds) / len(seconds), 3), "max": round(max(seconds), 3)},
+        "failed": record["summary"]["failed"],
+        "target_cold_s": 60.0,
+    }

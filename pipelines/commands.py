@@ -1,0 +1,17 @@
+"""The domain subcommands of ``s2s`` (sketch import, the dataset), registered into the CLI."""
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable
+from typing import Any
+
+
+def register(sub: Any, benches: dict[str, Callable[[argparse.Namespace], dict[str, Any]]],
+             common: Callable[..., None]) -> None:
+    """Add the domain commands to the ``s2s`` subparsers and their benchmarks to *benches*."""
+    from .cli_dataset import add_dataset_command, bench_dataset
+    from .cli_import import add_import_command
+
+    add_import_command(sub)
+    add_dataset_command(sub, common)
+    benches["dataset"] = bench_dataset

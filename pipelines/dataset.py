@@ -1,0 +1,61 @@
+"""The simulated MR.Sketch-like dataset: manifest -> one simulated sketch per entry -> its table."""
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+from nodes.dataset.dataset_table import dataset_table
+from nodes.dataset.sketch_counts import sketch_counts
+from nodes.simulate.simulate_sketch import simulate_sketch
+from s2s_graph.errors import PipelineError
+from s2s_graph.node import node
+from s2s_graph.pipeline import Items, Job, Pipeline, Value
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+DEFAULT_MANIFEST = "dataset.toml"
+
+
+def load_manifest(manifest: str = DEFAULT_MANIFEST) -> dict:
+    """Read ``data/<manifest>`` (or an absolute path): ``[dataset]`` and ``[[sketch]]`` tables."""
+    path = Path(manifest) if Path(manifest).is_absolute() else DATA / manifest
+    try:
+        with open(path, "rb") as fh:
+            data = tomllib.load(fh)
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise PipelineError(f"{path}: cannot read the dataset manifest ({exc})") from exc
+    if not isinstance(data.get("sketch"), list) or not data["sketch"]:
+        raise PipelineError(f"{path}: expected [[sketch]] entries, got none")
+    return data
+
+
+def dataset_items(*, manifest: str = DEFAULT_MANIFEST, only: tuple[str, ...] = ()) -> Items:
+    """One item per manifest entry (its simulator spec), or only the ids in *only*.
+
+    Parameters
+    ----------
+    manifest : str
+        File name under ``data/`` or an absolute path.
+    only : tuple of str
+        Sketch ids to keep (all when empty).
+    """
+    entries = load_manifest(manifest)["sketch"]
+    known = [e["id"] for e in entries]
+    unknown = [i for i in only if i not in known]
+    if unknown:
+        raise PipelineError(f"expected sketch ids from the manifest, got unknown {unknown}")
+    return {e["id"]: {"spec": Value(dict(e))} for e in entries if not only or e["id"] in only}
+
+
+def dataset_pipeline() -> Pipeline:
+    return Pipeline(
+        [
+            node(simulate_sketch, inputs="spec", outputs="sketch"),
+            node(sketch_counts, inputs="sketch", outputs="counts"),
+            node(dataset_table, inputs="counts", outputs="dataset_stats", fan_in=True),
+        ],
+        sources=["spec"],
+    )
+
+
+def dataset_job() -> Job:
+    return Job("dataset", dataset_pipeline(), dataset_items, "the 47-sketch MR.Sketch-like dataset with ground truth")

@@ -1,0 +1,59 @@
+from __future__ import annotations
+
+import pytest
+
+from nodes.sketch.read_obj_polylines import read_obj_polylines
+from s2s_graph.errors import InputError
+
+NAME = "chair.obj"
+VERTICES = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+
+
+def test_each_l_element_is_a_stroke():
+    text = (
+        "# exported polylines\nmtllib x.mtl\no chair\ng legs\n" + VERTICES
+        + "l 1 2 3\nvn 0 0 1\nl -1 -4  # the last and the first vertex defined so far\n"
+        + "v 3 4 12 1.0\nl 4/1 5/2\nusemtl ink\ns off\n"
+    )
+    sketch = read_obj_polylines(text.encode(), name=NAME)
+    assert sketch.sketch_id == "chair" and sketch.stroke_id.tolist() == [0, 1, 2]
+    assert sketch.vertex_counts().tolist() == [3, 2, 2]
+    assert sketch.positions.tolist() == [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 0], [0, 1, 0], [3, 4, 12]]
+    assert sketch.meta["source_format"] == "obj-polylines" and not any(sketch.present.values())
+    assert sketch.meta["ink_width_default"] == 0.13 and sketch.tilt is None and sketch.label is None
+
+
+def test_positive_indices_may_refer_to_later_vertices():
+    sketch = read_obj_polylines(b"v 0 0 0\nl 1 2\nv 2 0 0\n", name=NAME)
+    assert sketch.positions.tolist() == [[0, 0, 0], [2, 0, 0]]
+
+
+# (file content, stroke index, field, message pattern)
+INVALID = [
+    (VERTICES + "f 1 2 3\n", None, "f", r"expected polylines \(l\), got faces \(f\) on line 5"),
+    (VERTICES + "v 1 2\nl 1 2\n", None, "v", r"expected 'v x y z' on line 5, got 'v 1 2'"),
+    (VERTICES, None, None, r"expected at least 1 valid stroke, got none"),
+    (VERTICES + "l 1 2\nl 1 0\n", 1, "l", r"expected vertex indices in 1..4 or -4..-1 on line 6, got 0"),
+    (VERTICES + "l 1 5\n", 0, "l", r"expected vertex indices in 1..4 or -4..-1 on line 5, got 5"),
+    ("v 0 0 0\nl 1 -2\nv 1 1 1\n", 0, "l", r"expected vertex indices in 1..2 or -1..-1 on line 2, got -2"),
+    (VERTICES + "l 1 2\nl 1 x\n", 1, "l", r"expected integer vertex indices on line 6, got 'x'"),
+    (VERTICES + "l 1 2\nl 3\n", 1, "position", r"expected at least 2 vertices, got 1"),
+    (VERTICES + "l 1 2\nl\n", 1, "position", r"expected at least 2 vertices, got 0"),
+    (VERTICES + "v nan 0 0\nl 5 1\n", 0, "position", r"expected finite coordinates, got \[nan, 0.0, 0.0\] at vertex 0"),
+]
+
+
+@pytest.mark.parametrize("text, stroke, field, match", INVALID)
+def test_invalid_input_names_file_stroke_and_field(text, stroke, field, match):
+    with pytest.raises(InputError, match=match) as info:
+        read_obj_polylines(text.encode(), name=NAME)
+    assert (info.value.file, info.value.stroke, info.value.field) == (NAME, stroke, field)
+
+
+def test_skip_invalid_strokes_drops_and_lists_them():
+    data = (VERTICES + "l 1 9\nl 1 2 3\nl 4\n").encode()
+    sketch = read_obj_polylines(data, name=NAME, skip_invalid_strokes=True)
+    assert sketch.stroke_id.tolist() == [1] and sketch.n_strokes == 1
+    assert [(s["index"], s["id"]) for s in sketch.meta["skipped_strokes"]] == [(0, 0), (2, 2)]
+    with pytest.raises(InputError, match="faces"):  # a file-level problem is never skipped
+        read_obj_polylines(data + b"f 1 2 3\n", name=NAME, skip_invalid_strokes=True)

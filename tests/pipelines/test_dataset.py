@@ -1,0 +1,179 @@
+"""Acceptance of the simulated dataset (issue: sketches): invariants on all 47 sketches, the
+paper's counts, determinism across runs, schedulers and seeds."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from nodes.canvas.canvas_mesh import canvas_mesh
+from nodes.sketch.model import CANVAS_TYPES, NOISE, SCRIBBLE, SHAPE
+from pipelines.dataset import dataset_job, load_manifest
+from s2s_graph.executor import Scheduler, run
+from s2s_graph.store import Store
+
+PAPER = {"cube": (10, 635, 375, 224, 36), "observation": (10, 1973, 1024, 906, 43),
+         "imagination": (27, 1676, 1029, 623, 24)}
+RUNTIME = {"P01_03": (198, 7.2), "P02_03": (28, 3.2), "P04_02": (54, 12.1), "P06_05": (62, 4.3),
+           "P09_02": (306, 15.1), "P09_04": (402, 36.1), "P10_02": (50, 15.1), "P10_03": (70, 8.1)}
+
+
+@pytest.fixture(scope="session")
+def built(tmp_path_factory):
+    store = Store(str(tmp_path_factory.mktemp("dataset") / "store"))
+    record = run(dataset_job(), store, scheduler=Scheduler("processes", workers=2), progress=False)
+    return store, record
+
+
+def _artifact(store, record, item, name):
+    return store.load(next(e["outputs"][name] for e in record["executions"] if e["item"] == item and name in e["outputs"]))
+
+
+def _hashes(record, node="simulate_sketch"):
+    return {e["item"]: e["outputs"]["sketch"] for e in record["executions"] if e["node"] == node}
+
+
+@pytest.mark.slow
+def test_the_papers_table_is_reproduced_from_the_artifacts(built):
+    store, record = built
+    assert record["summary"]["failed"] == 0
+    table = _artifact(store, record, "*", "dataset_stats")
+    got = {m["mode"]: (m["sketches"], m["strokes"], m["shape"], m["scribble"], m["noise"]) for m in table["modes"]}
+    assert got == PAPER
+    assert (table["sum"]["sketches"], table["sum"]["strokes"], table["sum"]["shape"], table["sum"]["scribble"],
+            table["sum"]["noise"]) == (47, 4284, 2428, 1753, 103)
+    rows = {r["id"]: r for r in table["sketches"]}
+    for sid, (strokes, scale) in RUNTIME.items():
+        assert rows[sid]["strokes"] == strokes
+        assert abs(rows[sid]["scale"] - scale) <= 0.1 * scale, (sid, rows[sid]["scale"])
+    ids = sorted(rows)
+    assert ids[:3] == ["E01_01", "E01_02", "E01_03"] and "P10_03" in ids and len(ids) == 47
+
+
+@pytest.mark.slow
+def test_every_sketch_is_well_formed(built):
+    store, record = built
+    for item in record["items"]:
+        sk = _artifact(store, record, item, "sketch")
+        gt = sk.ground_truth
+        counts = sk.vertex_counts()
+        assert counts.min() >= 2, item
+        for name in ("positions", "timestamps", "normals", "tilt", "twist", "pressure", "ink_width"):
+            assert np.isfinite(getattr(sk, name)).all(), (item, name)
+        assert ((sk.pressure >= 0) & (sk.pressure <= 1)).all()
+        assert ((sk.ink_width >= 0.01) & (sk.ink_width <= 1.0)).all()
+        assert np.allclose(np.linalg.norm(sk.normals, axis=1), 1.0, atol=1e-9)
+        assert np.allclose(np.linalg.norm(sk.camera_rotation, axis=1), 1.0, atol=1e-9)
+        starts, ends = sk.timestamps[sk.offsets[:-1]], sk.timestamps[sk.offsets[1:] - 1]
+        inside = np.diff(sk.timestamps)[np.diff(sk.stroke_index()) == 0]
+        assert (inside > 0).all(), item  # increasing within a stroke
+        assert (starts[1:] > ends[:-1]).all(), item  # and following stroke order
+        scale = float(np.linalg.norm(np.ptp(sk.positions, axis=0)))
+        for i in range(sk.n_strokes):
+            v, f = canvas_mesh(CANVAS_TYPES[sk.canvas_type[i]], sk.canvas_transform[i])
+            tri = v[f]
+            n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+            n /= np.linalg.norm(n, axis=1, keepdims=True)
+            p = sk.stroke(i)
+            d = np.abs(np.einsum("tj,ptj->pt", n, p[:, None, :] - tri[None, :, 0])).min(axis=1)
+            assert d.max() <= 1e-6 * scale, (item, i)  # every vertex on (a triangle plane of) its canvas
+        # ground truth: faces are closed cycles of GT edges; labels map to GT
+        for f in range(gt.n_faces):
+            cycle = gt.face_cycles[f]
+            ends_ = [set(gt.edge_vertices[e].tolist()) for e in cycle]
+            for a, b in zip(ends_, ends_[1:] + ends_[:1]):
+                assert a & b, (item, f)
+        for i, label in enumerate(sk.label):
+            if label == SHAPE:
+                assert len(gt.stroke_edges[i]) >= 1 and gt.stroke_face[i] == -1
+            elif label == SCRIBBLE:
+                assert 0 <= gt.stroke_face[i] < gt.n_faces and len(gt.stroke_edges[i]) == 0
+            else:
+                assert label == NOISE and gt.stroke_face[i] == -1
+        assert len(gt.mesh_triangles) > 0 and gt.mesh_face.max() < gt.n_faces
+
+
+def test_same_seed_same_bytes_under_another_scheduler(built, tmp_path):
+    _, record = built
+    subset = ("P02_03", "P06_05", "E01_02")
+    again = run(dataset_job(), Store(str(tmp_path / "again")), {"items": {"only": subset}},
+                scheduler=Scheduler("sync"), progress=False)
+    full = _hashes(record)
+    assert _hashes(again) == {i: full[i] for i in subset}
+
+
+def test_another_seed_other_strokes_same_counts(built, tmp_path):
+    store, record = built
+    subset = ("P02_03", "P01_01")
+    other_store = Store(str(tmp_path / "seed1"))
+    other = run(dataset_job(), other_store, {"items": {"only": subset}, "simulate_sketch": {"seed": 1}},
+                scheduler=Scheduler("sync"), progress=False)
+    for item in subset:
+        a, b = _artifact(store, record, item, "sketch"), _artifact(other_store, other, item, "sketch")
+        assert a.n_strokes == b.n_strokes
+        assert [int(np.sum(a.label == k)) for k in (1, 0, -1)] == [int(np.sum(b.label == k)) for k in (1, 0, -1)]
+        assert a.positions.shape != b.positions.shape or not np.allclose(a.positions, b.positions)
+
+
+def test_manifest_ids_and_modes():
+    entries = load_manifest()["sketch"]
+    by_mode = {}
+    for e in entries:
+        by_mode.setdefault(e["mode"], []).append(e["id"])
+    assert {m: len(v) for m, v in by_mode.items()} == {"cube": 10, "observation": 10, "imagination": 27}
+    assert all(i.endswith("_01") for i in by_mode["cube"]) and all(i.endswith("_02") for i in by_mode["observation"])
+    extra = [i for i in by_mode["imagination"] if i.startswith("P") and not i.endswith("_03")]
+    assert len(extra) == 9 and len({i[:3] for i in extra}) == 5
+    assert sum(i.startswith("E") for i in by_mode["imagination"]) == 8
+
+
+@pytest.mark.slow
+def test_calibration_nine_features_significant_pressure_and_tilt_not(built):
+    """The behaviour model (not features written into the data) reproduces the paper's relevance split."""
+    from scipy.stats import false_discovery_control, mannwhitneyu
+
+    from nodes.features.stroke_features import stroke_features
+
+    store, record = built
+    values, labels = [], []
+    for item in record["items"]:
+        table = stroke_features(_artifact(store, record, item, "sketch"))
+        values.append(table.values)
+        labels.append(table.label)
+    v, lab = np.vstack(values), np.concatenate(labels)
+    p = [mannwhitneyu(v[lab == SHAPE, j], v[lab == SCRIBBLE, j]).pvalue for j in range(v.shape[1])]
+    significant = {n for n, q in zip(table.names, false_discovery_control(p, method="bh")) if q < 0.05}
+    assert significant == set(table.names) - {"AvgPressure", "AvgTilt"}
+
+
+@pytest.mark.slow
+def test_dataset_cli_stats_export_preview_synth(built, tmp_path, capsys):
+    import json
+
+    from nodes.sketch.read_s2s_json import read_s2s_json
+    from s2s_graph.cli import main
+
+    store, _ = built
+    assert main(["dataset", "stats", "--store", store.url, "--json", "--scheduler", "sync"]) == 0
+    table = json.loads(capsys.readouterr().out)
+    assert table["sum"] == {"sketches": 47, "strokes": 4284, "shape": 2428, "scribble": 1753, "noise": 103}
+    assert {"id", "mode", "archetype", "strokes", "shape", "scribble", "noise", "scale"} <= set(table["sketches"][0])
+    out = tmp_path / "export"
+    assert main(["dataset", "export", "--store", store.url, "--scheduler", "sync", str(out)]) == 0
+    files = sorted(out.glob("*.json"))
+    assert len(files) == 47
+    sk = read_s2s_json(files[0].read_bytes(), name=files[0].name)
+    assert sk.ground_truth is not None and sk.n_strokes == next(r["strokes"] for r in table["sketches"] if r["id"] == files[0].stem)
+    png = tmp_path / "p.png"
+    assert main(["dataset", "preview", "P02_03", "--store", store.url, "-o", str(png), "--scheduler", "sync"]) == 0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    synth = tmp_path / "s.json"
+    assert main(["dataset", "synth", "--archetype", "terraces", "--strokes", "120", "--seed", "3", "-o", str(synth)]) == 0
+    s = read_s2s_json(synth.read_bytes(), name="s.json")
+    assert s.n_strokes == 120
+
+
+def test_unknown_variant_is_an_error(tmp_path, capsys):
+    from s2s_graph.cli import main
+
+    assert main(["dataset", "stats", "--store", str(tmp_path / "s"), "--name", "nope"]) == 2
+    assert "not built" in capsys.readouterr().err

@@ -14,7 +14,11 @@ from s2s_graph.errors import S2SError
 from s2s_graph.executor import Scheduler, run
 from s2s_graph.store import Store
 
-from .dataset import dataset_job
+
+def dataset_job():  # imported late: the simulator's imports are slow and most commands need none
+    from .dataset import dataset_job as job
+
+    return job()
 
 DEFAULT_NAME = "mrsketch47"
 #: Share of Shape / Scribble strokes in a synthetic sketch (the dataset's overall split).

@@ -8,9 +8,7 @@ import uuid
 from pathlib import Path
 from typing import Any
 
-from nodes.sketch.import_sketch import import_sketch
 from nodes.sketch.model import Sketch
-from nodes.sketch.write_s2s_json import write_s2s_json
 from s2s_graph.errors import InputError
 
 FORMATS = ("auto", "s2s", "cassie", "curves", "obj")
@@ -64,6 +62,9 @@ def _convert(source: Path, out: Path, args: argparse.Namespace) -> tuple[Sketch,
         raise InputError(f"expected a readable file, got {exc.strerror}", file=str(source)) from exc
     if out.exists() and source.exists() and out.resolve() == source.resolve():
         raise InputError(f"expected an output other than the input, got {out} (choose one with -o)", file=str(source))
+    from nodes.sketch.import_sketch import import_sketch  # imported late: keeps `s2s` start-up light
+    from nodes.sketch.write_s2s_json import write_s2s_json
+
     sketch = import_sketch(data, source.name, format=args.format, default_width=args.default_width,
                            skip_invalid_strokes=args.skip_invalid_strokes)
     return sketch, write_s2s_json(sketch)

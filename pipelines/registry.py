@@ -1,21 +1,29 @@
 """Runnable jobs by name. ``s2s run`` with no name runs :data:`DEFAULT`."""
 from __future__ import annotations
 
+import importlib
 from collections.abc import Callable
 
 from s2s_graph.errors import PipelineError, close_matches
 from s2s_graph.pipeline import Job
 
-from .dataset import dataset_job
-from .engine_bench import engine_bench_job
-from .toy import toy_job
-
-JOBS: dict[str, Callable[[], Job]] = {"dataset": dataset_job, "toy": toy_job, "engine-bench": engine_bench_job}
+#: Job factories as "module:function", imported only when that job is used (a cached run of
+#: the toy job need not import the geometry stack).
+JOBS: dict[str, str] = {
+    "dataset": "pipelines.dataset:dataset_job",
+    "toy": "pipelines.toy:toy_job",
+    "engine-bench": "pipelines.engine_bench:engine_bench_job",
+}
 DEFAULT = "dataset"
+
+
+def factory(name: str) -> Callable[[], Job]:
+    module, _, func = JOBS[name].partition(":")
+    return getattr(importlib.import_module(module), func)
 
 
 def get_job(name: str | None = None) -> Job:
     name = name or DEFAULT
     if name not in JOBS:
         raise PipelineError(f"unknown pipeline '{name}'{close_matches(name, JOBS)}; known: {', '.join(JOBS)}")
-    return JOBS[name]()
+    return factory(name)()

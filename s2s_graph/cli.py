@@ -186,10 +186,10 @@ def cmd_nodes(args: argparse.Namespace) -> int:
 
 
 def cmd_pipelines(args: argparse.Namespace) -> int:
-    from pipelines.registry import DEFAULT, JOBS
+    from pipelines.registry import DEFAULT, JOBS, factory
 
-    for name, factory in JOBS.items():
-        job = factory()
+    for name in JOBS:
+        job = factory(name)()
         print(f"{name}{' (default)' if name == DEFAULT else ''}: {job.doc}")
     return 0
 

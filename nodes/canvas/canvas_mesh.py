@@ -1,7 +1,6 @@
 from __future__ import annotations
 
 import numpy as np
-import open3d as o3d
 
 from nodes.sketch.model import CANVAS_TYPES
 
@@ -22,6 +21,8 @@ def canvas_mesh(canvas_type: str, transform: np.ndarray, *, resolution: int = 96
     vertices : (v, 3) float64, metres
     triangles : (t, 3) int64, counter-clockwise seen from outside
     """
+    import open3d as o3d  # imported here: it takes ~0.8 s, which every CLI start would pay
+
     if canvas_type == "plane":
         v = np.array([[-0.5, -0.5, 0], [0.5, -0.5, 0], [0.5, 0.5, 0], [-0.5, 0.5, 0]], dtype=np.float64)
         f = np.array([[0, 1, 2], [0, 2, 3]], dtype=np.int64)

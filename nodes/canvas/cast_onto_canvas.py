@@ -1,7 +1,6 @@
 from __future__ import annotations
 
 import numpy as np
-import open3d as o3d
 
 from .canvas_mesh import canvas_mesh
 
@@ -31,6 +30,8 @@ def cast_onto_canvas(
         Unit normals of the hit triangles, facing the camera; NaN on a miss.
     hit : (n,) bool
     """
+    import open3d as o3d  # imported here: it takes ~0.8 s, which every CLI start would pay
+
     vertices, triangles = canvas_mesh(canvas_type, transform, resolution=resolution)
     targets = np.asarray(targets, dtype=np.float64)
     origins = np.broadcast_to(np.asarray(origins, dtype=np.float64), targets.shape)

@@ -5,6 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial.transform import Rotation
+from scipy.stats import norm
 
 from nodes.canvas.canvas_point import canvas_point
 from nodes.canvas.cast_onto_canvas import cast_onto_canvas
@@ -73,18 +74,32 @@ def draw_on_canvas(
                        canvas_id, drawn_on)
 
 
-def stylus(timestamps: np.ndarray, style: Style, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def stratified_normal(rng: np.random.Generator, n: int, mean: np.ndarray | float, sd: float) -> np.ndarray:
+    """*n* draws of N(mean, sd²) by stratified sampling: the quantiles (k + ½)/n, shuffled.
+
+    Used per stroke type for the stylus levels, so that "pressure and tilt do not depend on
+    the stroke type" holds in each sketch's sample, not only in expectation (with iid draws
+    the two types' means differ by chance by about two standard errors in one seed of
+    twenty).
+    """
+    z = norm.ppf((np.arange(n) + 0.5) / max(n, 1))
+    rng.shuffle(z)
+    return np.asarray(mean) + sd * z.reshape(n, *([1] * np.ndim(mean)))
+
+
+def stylus(timestamps: np.ndarray, style: Style, rng: np.random.Generator, *, level: float,
+           tilt_offset: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Pressure (k,), tilt (k, 2) and twist (k,) of one stroke.
 
-    Drawn from the participant's distributions only — the stroke type plays no part, and
+    The per-stroke *level* and *tilt_offset* come from the participant's distributions
+    (:func:`stratified_normal`, per stroke type); the stroke type plays no other part, and
     neither does the stroke's duration (a ramp at the ends would make short strokes, which
-    are mostly Shape strokes, lighter on average): a per-stroke level, a slow drift, noise.
+    are mostly Shape strokes, lighter on average): level, a slow drift, noise.
     """
     k = len(timestamps)
     tau = (timestamps - timestamps[0]) / max(timestamps[-1] - timestamps[0], ZERO_LENGTH)
-    level = style.pressure_mean + rng.normal(0, style.pressure_sd)
     drift = 0.04 * np.sin(2 * np.pi * tau + rng.uniform(0, 2 * np.pi))
     pressure = np.clip(level + drift + rng.normal(0, 0.02, k), 0.0, 1.0)
-    tilt = np.asarray(style.tilt_mean) + rng.normal(0, style.tilt_sd, 2) + rng.normal(0, 0.01, (k, 2))
+    tilt = np.asarray(style.tilt_mean) + tilt_offset + rng.normal(0, 0.01, (k, 2))
     twist = style.twist_mean + rng.normal(0, 0.05) + rng.normal(0, 0.005, k)
     return pressure, tilt, twist

@@ -8,6 +8,10 @@ from .blueprint import Blueprint
 from .style import Style
 
 
+#: Most Shape strokes drawn over one edge (the issue's 1–4), unless the counts demand more.
+MAX_PER_EDGE = 4
+
+
 @dataclass(frozen=True)
 class ShapeStroke:
     """What one Shape stroke draws: a chain of edges, a part of it, and on which face's canvas."""
@@ -106,8 +110,14 @@ def allocate_strokes(blueprint: Blueprint, rng: np.random.Generator, *, n_shape:
     extra = n_shape - len(passes)
     if extra > 0:  # over-sketching, unevenly spread: some edges get emphasised more
         weights = rng.gamma(2.0, 1.0, n_edges)
-        for e in rng.choice(n_edges, size=extra, p=weights / weights.sum()):
-            passes.append(ShapeStroke((int(e),), (0.0, 1.0), pick_face(int(e))))
+        per_edge = np.bincount([e for p in passes for e in p.edges], minlength=n_edges)
+        for _ in range(extra):
+            # up to 4 strokes per edge, as observed; beyond that only if every edge has 4
+            open_edges = per_edge < MAX_PER_EDGE
+            w = weights * open_edges if open_edges.any() else weights
+            e = int(rng.choice(n_edges, p=w / w.sum()))
+            per_edge[e] += 1
+            passes.append(ShapeStroke((e,), (0.0, 1.0), pick_face(e)))
     # Scribbles
     n_faces = len(blueprint.faces)
     if n_scribble and not n_faces:

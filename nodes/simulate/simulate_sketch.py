@@ -12,7 +12,7 @@ from nodes.canvas.canvas_uv import canvas_uv
 from nodes.sketch.model import CANVAS_TYPES, NOISE, SCRIBBLE, SHAPE, GroundTruth, Sketch
 from s2s_graph.artifacts import Ragged
 
-from ._drawing import DrawnStroke, draw_on_canvas, stylus
+from ._drawing import DrawnStroke, draw_on_canvas, stratified_normal, stylus
 from .allocate_strokes import ShapeStroke, allocate_strokes
 from .archetypes import ARCHETYPES
 from .blueprint import Blueprint, Canvas
@@ -263,7 +263,13 @@ def _assemble(spec, bp: Blueprint, strokes, style: Style, rng, seed, noise_scale
     drawn = [s[1] for s in strokes]
     counts = np.array([len(d.positions) for d in drawn], dtype=np.int64)
     offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
-    channels = [stylus(d.timestamps, style, rng) for d in drawn]
+    levels = np.zeros(n)
+    tilt_offsets = np.zeros((n, 2))
+    for lab in (SHAPE, SCRIBBLE, NOISE):  # stratified per type: the type-independence holds in the sample
+        idx = np.flatnonzero(labels == lab)
+        levels[idx] = stratified_normal(rng, len(idx), style.pressure_mean, style.pressure_sd)
+        tilt_offsets[idx] = stratified_normal(rng, len(idx), np.zeros(2), style.tilt_sd)
+    channels = [stylus(d.timestamps, style, rng, level=levels[i], tilt_offset=tilt_offsets[i]) for i, d in enumerate(drawn)]
     colour = {SHAPE: style.colour_shape, SCRIBBLE: style.colour_scribble, NOISE: style.colour_noise}
     colours = np.array([colour[int(lab)] for lab in labels], dtype=np.float64).reshape(n, 3)
     tones = rng.uniform(-style.face_tones, style.face_tones, (max(len(bp.faces), 1), 3))

@@ -90,6 +90,9 @@ def test_every_sketch_is_well_formed(built):
             else:
                 assert label == NOISE and gt.stroke_face[i] == -1
         assert len(gt.mesh_triangles) > 0 and gt.mesh_face.max() < gt.n_faces
+        from scipy.spatial.distance import pdist
+
+        assert pdist(gt.vertices).min() >= 6 * sk.ink_width.max() - 1e-12, item  # GT vertices >= 6 inkWidth apart
 
 
 def test_same_seed_same_bytes_under_another_scheduler(built, tmp_path):

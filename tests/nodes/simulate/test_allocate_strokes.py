@@ -54,3 +54,11 @@ def test_shared_edge_is_drawn_on_both_canvases_sometimes():
         alloc = allocate_strokes(bp, np.random.default_rng(seed), n_shape=24, n_scribble=0, style=participant_style("P03"))
         faces |= {s.face for s in alloc.shape if s.edges == (0,)}
     assert faces == {0, 1}
+
+
+def test_at_most_four_strokes_per_edge_while_the_count_allows():
+    bp = _square_pair()
+    alloc = allocate_strokes(bp, np.random.default_rng(5), n_shape=30, n_scribble=0, style=participant_style("P02"))
+    per_edge = Counter(e for s in alloc.shape for e in s.edges)
+    assert max(per_edge.values()) <= 5  # four passes, one of which may be split in two halves
+    assert len(alloc.shape) == 30

@@ -70,6 +70,8 @@ def execute(spec: Spec, *deps: Ref) -> Ref:
         return Ref(**base, status=status, error=skip, seconds=time.perf_counter() - start)
     try:
         store = open_store(spec.store_url, dict(spec.storage_options), verify=spec.verify)
+        # Two items whose execution keys coincide may both miss here under a parallel scheduler and
+        # both compute (same bytes, content-addressed); `sync` would report the second as cached.
         key, outputs = lookup(spec, hashes, store)
         if outputs is not None:
             # A hit below a recomputed node is early cutoff: its inputs came out byte-identical.

@@ -1,11 +1,14 @@
-"""The simulated MR.Sketch-like dataset: manifest -> one simulated sketch per entry -> its table."""
+"""The simulated MR.Sketch-like dataset: manifest -> one simulated sketch per entry -> its table,
+and each sketch's stroke features -> the dataset's relevance table."""
 from __future__ import annotations
 
 import tomllib
 from pathlib import Path
 
+from nodes.classify.feature_significance import feature_significance
 from nodes.dataset.dataset_table import dataset_table
 from nodes.dataset.sketch_counts import sketch_counts
+from nodes.features.stroke_features import stroke_features
 from nodes.simulate.simulate_sketch import simulate_sketch
 from s2s_graph.errors import PipelineError
 from s2s_graph.node import node
@@ -52,6 +55,8 @@ def dataset_pipeline() -> Pipeline:
             node(simulate_sketch, inputs="spec", outputs="sketch"),
             node(sketch_counts, inputs="sketch", outputs="counts"),
             node(dataset_table, inputs="counts", outputs="dataset_stats", fan_in=True),
+            node(stroke_features, inputs="sketch", outputs="features"),
+            node(feature_significance, inputs="features", outputs="relevance", fan_in=True),
         ],
         sources=["spec"],
     )

@@ -82,6 +82,24 @@ def _source_of(obj: Any) -> str:
         return repr(code.co_code) if code is not None else repr(obj)
 
 
+def _constant_text(value: Any, stack: list[Any]) -> str:
+    """A repr that is the same in every process: objects (whose repr holds a memory address)
+    are named instead, and project functions/classes among them are queued for their source."""
+    if isinstance(value, (str, int, float, bool, type(None))):
+        return repr(value)
+    if isinstance(value, (list, tuple)):
+        inner = ", ".join(_constant_text(v, stack) for v in value)
+        return f"[{inner}]" if isinstance(value, list) else f"({inner})"
+    if isinstance(value, frozenset):
+        return "frozenset({" + ", ".join(sorted(_constant_text(v, stack) for v in value)) + "})"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{_constant_text(k, stack)}: {_constant_text(v, stack)}" for k, v in value.items()) + "}"
+    if isinstance(value, (types.FunctionType, type, types.ModuleType)) and _is_project_object(value):
+        stack.append(value)
+    name = getattr(value, "__qualname__", None) or getattr(value, "__name__", None) or type(value).__qualname__
+    return f"<{getattr(value, '__module__', '')}.{name}>"
+
+
 def fingerprint(func: Callable[..., Any], extra: Iterable[Any] = ()) -> str:
     """Fingerprint the source of *func* and of the project code it reaches.
 
@@ -123,8 +141,9 @@ def fingerprint(func: Callable[..., Any], extra: Iterable[Any] = ()) -> str:
                 if _is_project_object(target):
                     stack.append(target)
             elif isinstance(target, _CONSTANT_TYPES):
-                # a module-level constant table the code reads (field lists, defaults)
-                text = repr(target)
+                # a module-level constant table the code reads (field lists, defaults, a
+                # registry of functions): plain values by repr, project code by its source
+                text = _constant_text(target, stack)
                 if len(text) <= _MAX_CONSTANT_REPR:
                     seen[f"{ident}:{name}"] = text
     return digest("\n".join(f"{k}\n{seen[k]}" for k in sorted(seen)).encode())

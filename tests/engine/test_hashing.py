@@ -102,3 +102,17 @@ def test_fingerprint_sees_module_constants(fpkg):
     first = fingerprint(_fresh_stage())
     _write_package(fpkg, "def double(x):\n    return 2 * x\n", body.replace("'a': 1", "'a': 2"))
     assert fingerprint(_fresh_stage()) != first
+
+
+def test_fingerprints_are_the_same_in_every_process():
+    """A registry dict of functions must not put memory addresses into the fingerprint."""
+    import subprocess
+    import sys
+
+    from tests.conftest import cli_env
+
+    code = ("from pipelines.dataset import dataset_pipeline as p; "
+            "print(sorted((n.name, n.code) for n in p().nodes.values()))")
+    runs = {subprocess.run([sys.executable, "-c", code], env=cli_env(), capture_output=True, text=True, check=True).stdout
+            for _ in range(2)}
+    assert len(runs) == 1

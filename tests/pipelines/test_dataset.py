@@ -131,21 +131,14 @@ def test_manifest_ids_and_modes():
 
 @pytest.mark.slow
 def test_calibration_nine_features_significant_pressure_and_tilt_not(built):
-    """The behaviour model (not features written into the data) reproduces the paper's relevance split."""
-    from scipy.stats import false_discovery_control, mannwhitneyu
-
-    from nodes.features.stroke_features import stroke_features
-
+    """The behaviour model (not features written into the data) reproduces the paper's relevance split:
+    the pipeline's own relevance table (stroke_features -> feature_significance, BH at 0.05)."""
     store, record = built
-    values, labels = [], []
-    for item in record["items"]:
-        table = stroke_features(_artifact(store, record, item, "sketch"))
-        values.append(table.values)
-        labels.append(table.label)
-    v, lab = np.vstack(values), np.concatenate(labels)
-    p = [mannwhitneyu(v[lab == SHAPE, j], v[lab == SCRIBBLE, j]).pvalue for j in range(v.shape[1])]
-    significant = {n for n, q in zip(table.names, false_discovery_control(p, method="bh")) if q < 0.05}
-    assert significant == set(table.names) - {"AvgPressure", "AvgTilt"}
+    relevance = _artifact(store, record, "*", "relevance")
+    significant = {r["feature"] for r in relevance["rows"] if r["significant"]}
+    assert significant == {"AvgSpeed", "ColorShift", "Density", "Dist", "Duration", "Length", "Order",
+                           "PrimSegCount", "Straightness"}
+    assert all(r["n_shape"] == 2428 and r["n_scribble"] == 1753 for r in relevance["rows"])
 
 
 @pytest.mark.slow

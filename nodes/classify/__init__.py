@@ -1,0 +1,1 @@
+"""Stroke type recognition: significance of the features, the ablation study, the classifier."""

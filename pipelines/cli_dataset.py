@@ -126,7 +126,7 @@ def synth_spec(archetype: str, strokes: int, *, seed: int, scale: float | None =
     """A simulator spec of about *strokes* strokes, the complexity chosen to fit the Shape count."""
     import numpy as np
 
-    from nodes.simulate.archetypes import ARCHETYPES
+    from nodes.simulate.archetypes import ARCHETYPES, MAX_COMPLEXITY
 
     if archetype not in ARCHETYPES:
         raise S2SError(f"expected an archetype in {sorted(ARCHETYPES)}, got {archetype!r}")
@@ -137,11 +137,8 @@ def synth_spec(archetype: str, strokes: int, *, seed: int, scale: float | None =
     noise = strokes - shape - scribble
     scale = scale or 6.0 * max(1.0, (strokes / 100) ** 0.5)
     complexity = 1
-    for c in range(1, 200):
-        try:
-            bp = ARCHETYPES[archetype](np.random.default_rng(seed), scale=scale, complexity=c)
-        except ValueError:  # past the archetype's largest complexity
-            break
+    for c in range(1, MAX_COMPLEXITY[archetype] + 1):
+        bp = ARCHETYPES[archetype](np.random.default_rng(seed), scale=scale, complexity=c)
         if len(bp.edges) * 1.5 > shape:
             break
         complexity = c

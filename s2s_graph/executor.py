@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from .errors import InputError, S2SError
+from .hashing import digest
 from .graph import (
     SOURCE_ERROR,
     TASK_PREFIX,
@@ -40,8 +41,6 @@ SCHEDULERS = ("sync", "threads", "processes")
 def _load_source(value: SourceValue, expected: str, item: str, name: str) -> Any:
     if isinstance(value, File):
         data = value.read()
-        from .hashing import digest
-
         if digest(data) != expected:
             raise InputError("changed while the run was reading it", file=value.url, sketch=item, field=name)
         return data

@@ -116,7 +116,6 @@ class Pipeline:
 
     def input_scope(self, node_name: str, input_name: str) -> str:
         """``source``, ``item`` (per-item artifact), ``global``, or ``fan_in`` (dict over items)."""
-        n = self.nodes[node_name]
         if input_name in self.sources:
             return "fan_in" if self.is_global[node_name] else "source"
         producer_global = self.is_global[self.producer[input_name].name]

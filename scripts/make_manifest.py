@@ -16,7 +16,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from nodes.simulate.archetypes import ARCHETYPES  # noqa: E402
+from nodes.simulate.archetypes import ARCHETYPES, MAX_COMPLEXITY  # noqa: E402
 from nodes.simulate.spacing import spacing  # noqa: E402
 
 MODES = {  # the paper's table: sketches, (Shape, Scribble, Noise)
@@ -92,11 +92,8 @@ def _least_used(pool: list[str], used: dict[str, int], rng: np.random.Generator)
 def fit_complexity(archetype: str, scale: float, n_shape: int, seed: int) -> int | None:
     """Largest complexity whose edges the Shape strokes cover >= 1.1x over and whose spacing allows 1 cm ink."""
     best = None
-    for c in range(1, 200):
-        try:
-            bp = ARCHETYPES[archetype](np.random.default_rng(seed), scale=scale, complexity=c)
-        except ValueError:
-            break
+    for c in range(1, MAX_COMPLEXITY[archetype] + 1):
+        bp = ARCHETYPES[archetype](np.random.default_rng(seed), scale=scale, complexity=c)
         vertex_gap, edge_gap = spacing(bp)
         if len(bp.edges) * 1.1 > n_shape or min(vertex_gap / 6, edge_gap / 4) < MIN_WIDTH * 1.5:
             break

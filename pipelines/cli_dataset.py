@@ -46,10 +46,16 @@ def _scheduler(args: argparse.Namespace) -> Scheduler:
     return Scheduler.from_options(args.scheduler, args.cluster, args.address, args.workers)
 
 
-def _run_variant(args: argparse.Namespace, variant: dict[str, Any], *, progress: bool = True) -> tuple[Store, dict]:
+#: What ``s2s dataset build`` makes: the sketches, their table and features, the relevance table
+#: (the classifier's nodes run with `s2s run dataset` or `s2s classifier …`).
+BUILD_TARGETS = ("dataset_stats", "relevance")
+
+
+def _run_variant(args: argparse.Namespace, variant: dict[str, Any], *, progress: bool = True,
+                 targets: tuple[str, ...] = BUILD_TARGETS) -> tuple[Store, dict]:
     store = _store(args)
     record = run(dataset_job(), store, _overrides(variant), scheduler=_scheduler(args), progress=progress,
-                 bar=False if getattr(args, "quiet", False) else None)
+                 bar=False if getattr(args, "quiet", False) else None, targets=targets)
     return store, record
 
 
@@ -84,7 +90,7 @@ def cmd_build(args: argparse.Namespace) -> int:
 
 def cmd_stats(args: argparse.Namespace) -> int:
     store = _store(args)
-    _, record = _run_variant(args, _variant(store, args.name), progress=not args.json)
+    _, record = _run_variant(args, _variant(store, args.name), progress=not args.json, targets=("dataset_stats",))
     table = _artifact(store, record, "*", "dataset_stats")
     if args.json:
         print(json.dumps(table, indent=2))
@@ -100,7 +106,7 @@ def cmd_export(args: argparse.Namespace) -> int:
     from nodes.sketch.write_s2s_json import write_s2s_json
 
     store = _store(args)
-    _, record = _run_variant(args, _variant(store, args.name))
+    _, record = _run_variant(args, _variant(store, args.name), targets=("sketch",))
     os.makedirs(args.dir, exist_ok=True)
     items = record["items"]
     for item in items:
@@ -114,7 +120,7 @@ def cmd_preview(args: argparse.Namespace) -> int:
     from nodes.report.render_preview import render_preview
 
     store = _store(args)
-    _, record = _run_variant(args, _variant(store, args.name), progress=False)
+    _, record = _run_variant(args, _variant(store, args.name), progress=False, targets=("sketch",))
     png = render_preview(_artifact(store, record, args.id, "sketch"))
     with open(args.output, "wb") as fh:
         fh.write(png)
@@ -163,7 +169,7 @@ def add_dataset_command(sub: Any, common: Callable[..., None]) -> None:
     parser = sub.add_parser("dataset", help="the simulated MR.Sketch-like dataset")
     dsub = parser.add_subparsers(dest="dataset_command", required=True)
     for name, func, helptext in (
-        ("build", cmd_build, "build the 47 sketches (cached)"),
+        ("build", cmd_build, "build the 47 sketches, their features and relevance table (cached)"),
         ("stats", cmd_stats, "print the paper's dataset table, computed from the artifacts"),
         ("export", cmd_export, "write the interchange JSON files"),
         ("preview", cmd_preview, "draw one sketch from two viewpoints (PNG)"),
@@ -196,7 +202,8 @@ def bench_dataset(args: argparse.Namespace) -> dict[str, Any]:
         store = Store(os.path.join(tmp, "store"))
         scheduler = _scheduler(args)
         t = time.perf_counter()
-        record = run(dataset_job(), store, _overrides({"seed": 0, "noise_scale": 1.0}), scheduler=scheduler, progress=False)
+        record = run(dataset_job(), store, _overrides({"seed": 0, "noise_scale": 1.0}), scheduler=scheduler,
+                     progress=False, targets=("dataset_stats",))
         cold = time.perf_counter() - t
         table = _artifact(store, record, "*", "dataset_stats")
         seconds = [e["seconds"] for e in record["executions"] if e["node"] == "simulate_sketch"]

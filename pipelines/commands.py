@@ -1,4 +1,4 @@
-"""The domain subcommands of ``s2s`` (sketch import, the dataset), registered into the CLI."""
+"""The domain subcommands of ``s2s`` (sketch import, the dataset, the classifier), registered into the CLI."""
 from __future__ import annotations
 
 import argparse
@@ -9,9 +9,12 @@ from typing import Any
 def register(sub: Any, benches: dict[str, Callable[[argparse.Namespace], dict[str, Any]]],
              common: Callable[..., None]) -> None:
     """Add the domain commands to the ``s2s`` subparsers and their benchmarks to *benches*."""
+    from .cli_classifier import add_classifier_command, bench_classifier
     from .cli_dataset import add_dataset_command, bench_dataset
     from .cli_import import add_import_command
 
     add_import_command(sub)
     add_dataset_command(sub, common)
     benches["dataset"] = bench_dataset
+    add_classifier_command(sub, common)
+    benches["classifier"] = bench_classifier

@@ -1,11 +1,17 @@
-"""The simulated MR.Sketch-like dataset: manifest -> one simulated sketch per entry -> its table,
-and each sketch's stroke features -> the dataset's relevance table."""
+"""The simulated MR.Sketch-like dataset: manifest -> one simulated sketch per entry -> its table;
+each sketch's stroke features -> the relevance table, the ablation study and the trained stroke
+type classifier -> every sketch's stroke types (cross-fitted) and their scores."""
 from __future__ import annotations
 
 import tomllib
 from pathlib import Path
 
+from nodes.classify.ablation_study import ablation_study
+from nodes.classify.classification_scores import classification_scores
+from nodes.classify.classify_strokes import classify_strokes
 from nodes.classify.feature_significance import feature_significance
+from nodes.classify.train_classifier import train_classifier
+from nodes.classify.training_set import training_set
 from nodes.dataset.dataset_table import dataset_table
 from nodes.dataset.sketch_counts import sketch_counts
 from nodes.features.stroke_features import stroke_features
@@ -57,10 +63,17 @@ def dataset_pipeline() -> Pipeline:
             node(dataset_table, inputs="counts", outputs="dataset_stats", fan_in=True),
             node(stroke_features, inputs="sketch", outputs="features"),
             node(feature_significance, inputs="features", outputs="relevance", fan_in=True),
+            node(training_set, inputs="features", outputs="training_set", fan_in=True),
+            node(ablation_study, inputs=["training_set", "relevance"], outputs="ablation"),
+            node(train_classifier, inputs=["training_set", "relevance"], outputs="classifier"),
+            node(classify_strokes, inputs=["features", "classifier"], outputs="stroke_types"),
+            node(classification_scores, inputs=["stroke_types", "features"], outputs="classification_scores",
+                 fan_in=True),
         ],
         sources=["spec"],
     )
 
 
 def dataset_job() -> Job:
-    return Job("dataset", dataset_pipeline(), dataset_items, "the 47-sketch MR.Sketch-like dataset with ground truth")
+    return Job("dataset", dataset_pipeline(), dataset_items, "the 47-sketch MR.Sketch-like dataset with ground truth",
+               metrics="classification_scores")

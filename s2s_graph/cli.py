@@ -68,7 +68,8 @@ def _print_summary(summary: dict[str, Any], run_id: str, stream: Any = sys.stder
 def cmd_run(args: argparse.Namespace) -> int:
     job = _job(args.pipeline)
     record = run(job, _store(args), overrides_from(args.sets, args.params), scheduler=_scheduler(args),
-                 progress=not args.json or sys.stderr.isatty(), bar=False if args.quiet else None)
+                 progress=not args.json or sys.stderr.isatty(), bar=False if args.quiet else None,
+                 targets=getattr(args, "targets", None) or ())
     summary = record["summary"]
     refs_lines = failure_lines(_Refs(record["executions"]))
     for line in refs_lines:
@@ -223,6 +224,9 @@ def build_parser() -> argparse.ArgumentParser:
     ):
         p = sub.add_parser(name, help=helptext)
         _common(p, pipeline=name != "demo")
+        if name == "run":
+            p.add_argument("--target", dest="targets", action="append", default=[], metavar="NAME",
+                           help="run only what this output or node needs (repeatable)")
         p.set_defaults(func=func, pipeline=None)
     p = sub.add_parser("gc", help="remove artifacts unreachable from the last K runs")
     _common(p, pipeline=False)

@@ -7,10 +7,11 @@ schedulers and on any dask.distributed cluster.
 """
 from __future__ import annotations
 
+import dataclasses
 import os
 import time
 import traceback
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
@@ -221,8 +222,11 @@ def run(
     progress: bool = True,
     bar: bool | None = None,
     extra: Mapping[str, Any] | None = None,
+    targets: Sequence[str] = (),
 ) -> dict[str, Any]:
     """Run *job* and return its run record (already written to the store).
+
+    With *targets* (output or node names) only the nodes they need run.
 
     The record holds ``summary`` (the counts ``s2s run --json`` prints) and one entry per
     execution: item, node, key, status, seconds, inputs' and outputs' content hashes,
@@ -232,6 +236,9 @@ def run(
     check_scheduler(store, scheduler)
     started = time.perf_counter()
     prepared = prepare(job, store, overrides or {})
+    if targets:
+        needed = job.pipeline.upstream(targets)
+        prepared = dataclasses.replace(prepared, specs=[s for s in prepared.specs if s.node.name in needed])
     refs, pending = resolve_cached(prepared.specs, store)
     bar_display = Progress(len(prepared.specs), enabled=progress, bar=bar)
     bar_display.add("cached", len(refs)) if refs else None

@@ -134,6 +134,9 @@ def fingerprint(func: Callable[..., Any], extra: Iterable[Any] = ()) -> str:
                     targets.extend((n, namespace.get(n)) for n in _code_names(fn.__code__))
         elif isinstance(obj, types.FunctionType):
             targets.extend((n, obj.__globals__.get(n)) for n in _code_names(obj.__code__))
+            defaults = (*(obj.__defaults__ or ()), *(obj.__kwdefaults__ or {}).values())
+            if defaults:  # evaluated when defined: the source of `x=CONST` shows the name only
+                seen[f"{ident}:defaults"] = _constant_text(defaults, stack)
         for name, target in targets:
             if target is None:
                 continue

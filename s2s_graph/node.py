@@ -96,13 +96,13 @@ def _param_docs(func: Callable[..., Any]) -> dict[str, str]:
     docs: dict[str, str] = {}
     if not match:
         return docs
-    current = None
+    current: list[str] = []
     for line in match.group(1).splitlines():
         if line and not line.startswith(" "):
-            current = line.split(":")[0].strip()
-            docs[current] = ""
-        elif current and line.strip() and not docs[current]:
-            docs[current] = line.strip()
+            current = [n.strip() for n in line.split(":")[0].split(",")]  # "a, b : int" documents both
+            docs.update({n: "" for n in current})
+        elif current and line.strip() and not docs[current[0]]:
+            docs.update({n: line.strip() for n in current})
     return docs
 
 

@@ -53,6 +53,8 @@ def coerce(value: Any, annotation: Any, where: str) -> Any:
     if origin in (tuple, list):
         if isinstance(value, str):
             value = [_literal(v) for v in value.split(",")] if value else []
+        elif isinstance(value, (int, float, bool)) and (origin is list or not args or args[-1] is Ellipsis):
+            value = [value]  # `--set N.P=50` for a sequence parameter means the one-element sequence
         if not isinstance(value, (list, tuple)):
             raise ParameterError(f"{where}: expected a sequence, got {value!r}")
         if origin is tuple and args and args[-1] is not Ellipsis:

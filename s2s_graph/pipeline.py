@@ -123,6 +123,31 @@ class Pipeline:
             return "global"
         return "fan_in" if self.is_global[node_name] else "item"
 
+    def upstream(self, targets: Sequence[str]) -> set[str]:
+        """Names of the nodes needed for *targets* (output or node names), themselves included.
+
+        Raises
+        ------
+        PipelineError
+            A target that is neither an output nor a node (with close matches).
+        """
+        known = [*self.producer, *self.nodes]
+        needed: set[str] = set()
+        frontier = []
+        for t in targets:
+            if t in self.producer:
+                frontier.append(self.producer[t].name)
+            elif t in self.nodes:
+                frontier.append(t)
+            else:
+                raise PipelineError(f"unknown target '{t}'{close_matches(t, known)}; expected an output or a node name")
+        while frontier:
+            name = frontier.pop()
+            if name not in needed:
+                needed.add(name)
+                frontier.extend(self.producer[i].name for i in self.nodes[name].inputs if i in self.producer)
+        return needed
+
     def downstream(self, node_name: str) -> set[str]:
         """Names of every node that (transitively) reads an output of *node_name*."""
         result: set[str] = set()

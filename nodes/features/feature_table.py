@@ -1,6 +1,7 @@
 """The per-stroke feature table of one sketch (input of the stroke type classifier)."""
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -80,3 +81,15 @@ class FeatureTable:
         if name not in self.names:
             raise ValueError(f"expected a feature name in {self.names}, got {name!r}")
         return self.values[:, self.names.index(name)].copy()
+
+    def digest(self) -> str:
+        """BLAKE2b-128 hex digest of the feature values and stroke ids (identifies a sketch's table).
+
+        The classifier uses it to recognise a training sketch (and hold it out) by content,
+        whatever the sketch is called.
+        """
+        h = hashlib.blake2b(digest_size=16)
+        h.update(",".join(self.names).encode())
+        h.update(np.ascontiguousarray(self.values, dtype="<f8").tobytes())
+        h.update(np.ascontiguousarray(self.stroke_id, dtype="<i8").tobytes())
+        return h.hexdigest()

@@ -15,6 +15,12 @@ from .blueprint import Canvas
 from .style import Style
 
 
+#: Viewpoints tried per stroke until no sample's ray meets the canvas edge-on.
+VIEW_ATTEMPTS = 8
+#: |cos| of the incidence angle below which a ray grazes the canvas (about 78 degrees).
+GRAZING_COS = 0.2
+
+
 @dataclass
 class DrawnStroke:
     positions: np.ndarray  # (k, 3)
@@ -44,8 +50,12 @@ def place_camera(points: np.ndarray, normals: np.ndarray, rng: np.random.Generat
     n /= max(np.linalg.norm(n), ZERO_LENGTH)
     side = np.cross(n, [0.0, 0.0, 1.0] if abs(n[2]) < 0.9 else [1.0, 0.0, 0.0])
     side /= np.linalg.norm(side)
-    tilt = rng.uniform(-0.35, 0.35)
-    direction = n * np.cos(tilt) + side * np.sin(tilt)
+    up = np.cross(side, n)
+    # the eye is off the region's level as well as off its axis (from above or below): a head
+    # is not held at exactly the height of the drawn edge
+    sideways, upwards = rng.uniform(-0.35, 0.35, 2)
+    direction = n + side * np.tan(sideways) + up * np.tan(upwards)
+    direction /= np.linalg.norm(direction)
     return centre + direction * scale * rng.uniform(1.2, 2.0)
 
 
@@ -66,8 +76,20 @@ def draw_on_canvas(
     misses the canvas are lost, like pen samples off the canvas; None if fewer than 2 remain.
     """
     targets, target_normals = canvas_point(uv, home.type, home.transform, cube_side=cube_side[0], cube_sign=cube_side[1])
-    camera = place_camera(targets, target_normals, rng, scale)
-    points, normals, hit = cast_onto_canvas(camera, targets, drawn_on.type, drawn_on.transform)
+    best = None
+    for _ in range(VIEW_ATTEMPTS):
+        camera = place_camera(targets, target_normals, rng, scale)
+        points, normals, hit = cast_onto_canvas(camera, targets, drawn_on.type, drawn_on.transform)
+        rays = targets[hit] - camera
+        incidence = np.abs(np.einsum("ij,ij->i", rays, normals[hit])) / np.linalg.norm(rays, axis=1)
+        grazing = int(np.count_nonzero(incidence < GRAZING_COS))
+        if best is None or grazing < best[0]:
+            best = (grazing, camera, points, normals, hit)
+        # nobody draws on a surface seen edge-on (e.g. the cube side next to the drawn edge, where
+        # the pen's tremor makes the rays skid metres along it): the designer moves the viewpoint
+        if grazing == 0:
+            break
+    _, camera, points, normals, hit = best
     if hit.sum() < 2:
         return None
     return DrawnStroke(points[hit], normals[hit], timestamps[hit], camera, look_at(camera, targets.mean(axis=0)),

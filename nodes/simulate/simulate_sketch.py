@@ -204,7 +204,9 @@ def _shape(bp, stroke: ShapeStroke, rng, style: Style, noise_scale, width, scale
     path = shape_path(uv, rng, width=width, lateral_dev=style.lateral_dev * noise_scale,
                       end_error=style.end_error * noise_scale, hook_prob=style.hook_prob if noise_scale > 0 else 0.0)
     speed = style.shape_speed * scale * rng.lognormal(0, 0.2)
-    samples, t = timing(path, speed=speed, hz=style.sample_hz, t0=clock)
+    # a deliberate line aimed at two junctions is never a flick: it lasts at least ~0.2 s (the
+    # paper: Shape strokes are drawn "more deliberately with a slower pace"), however short
+    samples, t = timing(path, speed=speed, hz=style.sample_hz, t0=clock, min_movement=0.2)
     samples = _jitter(samples, rng, style.jitter * width * noise_scale)
     drawn = draw_on_canvas(samples, t, canvas, canvas, canvases.id(canvas), rng, scale, side)
     return drawn, width, stroke.edges, stroke.face
@@ -222,7 +224,10 @@ def _scribble(bp, face, k, rng, style: Style, noise_scale, width, scale, clock, 
     fill = rng.uniform(*style.scribble_fill)
     corners = scribble_path(regions[face], rng, width=width, pitch=style.scribble_pitch, fill=fill)
     speed = style.shape_speed * style.scribble_speed_ratio * scale * rng.lognormal(0, 0.2)
-    samples, t = timing(corners, speed=speed, hz=style.sample_hz, t0=clock, segmented=True)
+    # a hand reverses at most ~16 times a second (the fastest rhythmic hand movements run at
+    # ~8 cycles/s): without this limit a dense zig-zag at scribble speed reverses 50+ times a
+    # second and the ~30 ms rounding below erases it into one short straight line
+    samples, t = timing(corners, speed=speed, hz=style.sample_hz, t0=clock, segmented=True, min_movement=0.06)
     # the hand rounds each turn: smooth over ~30 ms of samples (dense where the pen is slow)
     samples = gaussian_filter1d(samples, sigma=0.03 * style.sample_hz, axis=0, mode="nearest")
     samples = _jitter(samples, rng, style.jitter * width * noise_scale)

@@ -11,7 +11,8 @@ def _min_jerk(tau: np.ndarray) -> np.ndarray:
     return tau**3 * (10 - 15 * tau + 6 * tau**2)
 
 
-def timing(corners: np.ndarray, *, speed: float, hz: float, t0: float = 0.0, segmented: bool = False) -> tuple[np.ndarray, np.ndarray]:
+def timing(corners: np.ndarray, *, speed: float, hz: float, t0: float = 0.0, segmented: bool = False,
+           min_movement: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Sample a pen path at the tablet rate with a minimum-jerk speed profile.
 
     Parameters
@@ -28,6 +29,10 @@ def timing(corners: np.ndarray, *, speed: float, hz: float, t0: float = 0.0, seg
     segmented : bool
         One minimum-jerk movement per segment between turning points instead of one over
         the whole path.
+    min_movement : float, seconds
+        Shortest duration of one movement (of each segment when ``segmented``, else of the
+        whole path): a short movement is drawn slower than *speed*, as a hand cannot make
+        it faster (motor limits, not only the sampling rate).
 
     Returns
     -------
@@ -40,7 +45,7 @@ def timing(corners: np.ndarray, *, speed: float, hz: float, t0: float = 0.0, seg
     total = s[-1]
     if segmented and len(corners) > 2:
         seg = np.diff(s)
-        durations = np.maximum(seg / speed, 2.0 / hz)
+        durations = np.maximum(seg / speed, max(min_movement, 2.0 / hz))
         bounds = np.concatenate([[0.0], np.cumsum(durations)])
         t = np.arange(0.0, bounds[-1], 1.0 / hz)
         t = np.append(t, bounds[-1]) if bounds[-1] - t[-1] > 0.25 / hz else t
@@ -48,7 +53,7 @@ def timing(corners: np.ndarray, *, speed: float, hz: float, t0: float = 0.0, seg
         tau = np.clip((t - bounds[which]) / durations[which], 0, 1)
         arc = s[which] + seg[which] * _min_jerk(tau)
     else:
-        duration = max(total / speed, 2.0 / hz)
+        duration = max(total / speed, min_movement, 2.0 / hz)
         t = np.arange(0.0, duration, 1.0 / hz)
         t = np.append(t, duration) if duration - t[-1] > 0.25 / hz else t
         arc = total * _min_jerk(np.clip(t / duration, 0, 1))

@@ -110,3 +110,18 @@ def test_memory_store_refuses_process_schedulers(job, memory_store):
     with pytest.raises(S2SError, match="lives in this process only"):
         run_quiet(job, memory_store, scheduler=Scheduler("processes"))
 
+
+
+def test_targets_run_only_what_they_need(job, store):
+    import pytest
+
+    from s2s_graph.errors import PipelineError
+
+    record = run_quiet(job, store, targets=["spectrum"])
+    assert set(by_node(record)) == {"make_signal", "spectrum"}
+    assert record["summary"]["computed"] == 80
+    record = run_quiet(job, store, targets=["clip", "dataset_summary"])
+    assert by_node(record)["make_signal"]["cached"] == 40 and "spectrum" not in by_node(record)
+    assert by_node(record)["dataset_summary"]["computed"] == 1
+    with pytest.raises(PipelineError, match=r"unknown target 'spectrm' \(did you mean 'spectrum'"):
+        run_quiet(job, store, targets=["spectrm"])

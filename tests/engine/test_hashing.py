@@ -104,6 +104,14 @@ def test_fingerprint_sees_module_constants(fpkg):
     assert fingerprint(_fresh_stage()) != first
 
 
+def test_fingerprint_sees_helper_defaults_taken_from_constants(fpkg):
+    helper = "LIMIT = 0.5\n\ndef double(x, limit=LIMIT):\n    return 2 * x * limit\n"
+    _write_package(fpkg, helper, NODE)
+    first = fingerprint(_fresh_stage())
+    _write_package(fpkg, helper.replace("0.5", "0.25"), NODE)
+    assert fingerprint(_fresh_stage()) != first  # the default changed, the function's body did not
+
+
 def test_fingerprints_are_the_same_in_every_process():
     """A registry dict of functions must not put memory addresses into the fingerprint."""
     import subprocess

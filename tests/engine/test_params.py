@@ -18,6 +18,8 @@ from s2s_graph.params import coerce, overrides_from, resolve
         ("[1, 2]", tuple[int, ...], (1, 2)),
         ("1,2", tuple[int, ...], (1, 2)),
         ("", tuple[int, ...], ()),
+        ("50", tuple[int, ...], (50,)),  # `--set n.p=50` for a sequence parameter
+        ("0.5", list[float], [0.5]),
         ("a", Literal["a", "b"], "a"),
         (None, float | None, None),
         (2, float | None, 2.0),

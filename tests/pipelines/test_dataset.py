@@ -17,13 +17,6 @@ RUNTIME = {"P01_03": (198, 7.2), "P02_03": (28, 3.2), "P04_02": (54, 12.1), "P06
            "P09_02": (306, 15.1), "P09_04": (402, 36.1), "P10_02": (50, 15.1), "P10_03": (70, 8.1)}
 
 
-@pytest.fixture(scope="session")
-def built(tmp_path_factory):
-    store = Store(str(tmp_path_factory.mktemp("dataset") / "store"))
-    record = run(dataset_job(), store, scheduler=Scheduler("processes", workers=2), progress=False)
-    return store, record
-
-
 def _artifact(store, record, item, name):
     return store.load(next(e["outputs"][name] for e in record["executions"] if e["item"] == item and name in e["outputs"]))
 
@@ -99,7 +92,8 @@ def test_same_seed_same_bytes_under_another_scheduler(built, tmp_path):
     _, record = built
     subset = ("P02_03", "P06_05", "E01_02")
     again = run(dataset_job(), Store(str(tmp_path / "again")), {"items": {"only": subset}},
-                scheduler=Scheduler("sync"), progress=False)
+                scheduler=Scheduler("sync"), progress=False, targets=["features"])
+    assert again["summary"]["failed"] == 0
     full = _hashes(record)
     assert _hashes(again) == {i: full[i] for i in subset}
 
@@ -109,7 +103,7 @@ def test_another_seed_other_strokes_same_counts(built, tmp_path):
     subset = ("P02_03", "P01_01")
     other_store = Store(str(tmp_path / "seed1"))
     other = run(dataset_job(), other_store, {"items": {"only": subset}, "simulate_sketch": {"seed": 1}},
-                scheduler=Scheduler("sync"), progress=False)
+                scheduler=Scheduler("sync"), progress=False, targets=["sketch"])
     for item in subset:
         a, b = _artifact(store, record, item, "sketch"), _artifact(other_store, other, item, "sketch")
         assert a.n_strokes == b.n_strokes

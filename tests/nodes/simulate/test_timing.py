@@ -35,3 +35,22 @@ def test_tiny_path_still_has_two_samples():
 def test_rejects(kwargs, match):
     with pytest.raises(ValueError, match=match):
         timing(np.zeros((2, 2)), **kwargs)
+
+
+def test_a_hand_cannot_reverse_faster_than_its_motor_limit():
+    # 40 zig-zags of 0.1 m at 15 m/s would be 7 ms each; a hand needs at least min_movement each
+    corners = np.column_stack([np.arange(41) * 0.01, np.tile([0.0, 0.1], 21)[:41]])
+    samples, t = timing(corners, speed=15.0, hz=240, segmented=True, min_movement=0.06)
+    assert t[-1] - t[0] >= 40 * 0.06 - 1e-9
+    # the zig-zag survives: every turning point is visited
+    assert all(np.linalg.norm(samples - c, axis=1).min() < 1e-3 for c in corners)
+    fast, tf = timing(corners, speed=15.0, hz=240, segmented=True)  # no limit: sampling rate only
+    assert tf[-1] - tf[0] < 0.5 * (t[-1] - t[0])
+
+
+def test_a_deliberate_line_lasts_at_least_min_movement():
+    path = np.column_stack([np.linspace(0, 1, 20), np.zeros(20)])
+    _, t = timing(path, speed=20.0, hz=120, min_movement=0.2)
+    assert np.isclose(t[-1] - t[0], 0.2)
+    _, t = timing(path, speed=1.0, hz=120, min_movement=0.2)  # slower than the limit: unchanged
+    assert np.isclose(t[-1] - t[0], 1.0)

@@ -1,0 +1,58 @@
+"""How well the (cross-fitted) classifier typed the dataset's strokes, against ground truth."""
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from nodes.features.feature_table import FeatureTable
+from nodes.sketch.model import SCRIBBLE, SHAPE
+
+from .stroke_types import StrokeTypes
+
+
+def classification_scores(types: Mapping[str, StrokeTypes], tables: Mapping[str, FeatureTable]) -> dict[str, Any]:
+    """Accuracy, precision and recall (Shape positive) per sketch and over the dataset.
+
+    Noise strokes are left out (the classifier is binary). With cross-fitting, these are
+    held-out figures: each sketch was classified by a model that never saw it.
+
+    Parameters
+    ----------
+    types : mapping of sketch id to StrokeTypes
+    tables : mapping of sketch id to FeatureTable
+        The same sketches' labelled tables (the ground truth).
+
+    Returns
+    -------
+    dict
+        ``{"accuracy", "precision", "recall", "n", "errors", "sketches": [{"id", "accuracy",
+        "n", "errors", "model", "fallback"}…]}``; fractions in [0, 1].
+    """
+    if set(types) != set(tables):
+        raise ValueError(f"expected the same sketches in types and tables, got {sorted(set(types) ^ set(tables))} in one only")
+    per_sketch = []
+    truth_all, pred_all = [], []
+    for sketch_id in sorted(types):
+        t, table = types[sketch_id], tables[sketch_id]
+        if table.label is None:
+            raise ValueError(f"sketch {sketch_id}: expected a labelled feature table, got label None")
+        if not np.array_equal(t.stroke_id, table.stroke_id):
+            raise ValueError(f"sketch {sketch_id}: expected the same stroke ids in types and table")
+        keep = (table.label == SHAPE) | (table.label == SCRIBBLE)
+        truth, pred = table.label[keep], t.predicted[keep]
+        truth_all.append(truth)
+        pred_all.append(pred)
+        errors = int((truth != pred).sum())
+        per_sketch.append({"id": sketch_id, "n": int(keep.sum()), "errors": errors,
+                           "accuracy": 1.0 - errors / max(int(keep.sum()), 1), "model": t.model,
+                           "fallback": int(t.fallback.sum())})
+    truth, pred = np.concatenate(truth_all), np.concatenate(pred_all)
+    tp = int(((pred == SHAPE) & (truth == SHAPE)).sum())
+    return {
+        "accuracy": float((truth == pred).mean()) if truth.size else float("nan"),
+        "precision": tp / max(int((pred == SHAPE).sum()), 1),
+        "recall": tp / max(int((truth == SHAPE).sum()), 1),
+        "n": int(truth.size), "errors": int((truth != pred).sum()), "sketches": per_sketch,
+    }

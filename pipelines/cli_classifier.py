@@ -1,0 +1,194 @@
+"""``s2s classifier report | classify`` and ``s2s bench classifier``."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from s2s_graph.errors import InputError, S2SError
+from s2s_graph.executor import run
+from s2s_graph.store import Store
+
+from .cli_dataset import DEFAULT_NAME, _artifact, _overrides, _scheduler, _store, _variant, dataset_job
+
+REPORT_TARGETS = ("relevance", "ablation")
+
+
+def _run_targets(args: argparse.Namespace, targets: tuple[str, ...], *, progress: bool) -> tuple[Store, dict]:
+    from s2s_graph.params import overrides_from
+
+    store = _store(args)
+    overrides = _overrides(_variant(store, args.dataset))
+    for node_name, params in overrides_from(args.sets, args.params).items():
+        overrides.setdefault(node_name, {}).update(params)
+    record = run(dataset_job(), store, overrides, scheduler=_scheduler(args), progress=progress,
+                 bar=False if args.quiet else None, targets=targets)
+    failed = [e for e in record["executions"] if e["status"] == "failed"]
+    if failed:
+        raise S2SError(f"{len(failed)} executions failed, first {failed[0]['item']}/{failed[0]['node']}: {failed[0]['error']}")
+    return store, record
+
+
+def report_json(relevance: dict[str, Any], ablation: dict[str, Any]) -> dict[str, Any]:
+    """The ``--json`` shape of the report (see the issue): significance rows and ablation rows."""
+    significance = [{k: r[k] for k in ("feature", "geo", "sty", "p", "p_adjusted", "significant")} | {"p_by": r["p_by"]}
+                    for r in relevance["rows"]]
+    rows = [{k: r[k] for k in ("protocol", "model", "subset", "split", "accuracy", "precision", "recall")}
+            for r in ablation["rows"]]
+    return {"significance": significance, "ablation": rows, "splits": ablation["splits"],
+            "configs": ablation["configs"], "retained": relevance["retained"]}
+
+
+SUBSET_LABELS = {"GEO|STY": "GEO∨STY", "GEO&STY": "GEO∧STY"}  # a bare | would split a markdown cell
+
+
+def _p(value: float | None) -> str:
+    if value is None:
+        return "–"
+    return "< 1e-300" if value == 0 else f"{value:.3g}"  # 0.0 is an underflow, not a certainty
+
+
+def report_markdown(relevance: dict[str, Any], ablation: dict[str, Any]) -> str:
+    """Both tables as markdown: the relevance table and the ablation results (one row per config)."""
+    yes = {True: "✓", False: ""}
+    lines = [f"Relevance table (Mann–Whitney U, Shape vs Scribble; {relevance['method'].upper()} at "
+             f"{relevance['alpha']}; sorted by p-value)", "",
+             "| Feature | GEO | STY | p-value | adjusted (BH) | adjusted (BY) | Significant |",
+             "|---|:-:|:-:|--:|--:|--:|:-:|"]
+    for r in relevance["rows"]:
+        lines.append(f"| {r['feature']} | {yes[r['geo']]} | {yes[r['sty']]} | {_p(r['p'])} | {_p(r['p_adjusted'])} "
+                     f"| {_p(r['p_by'])} | {'yes' if r['significant'] else 'no'} |")
+    lines += ["", "Ablation results (accuracy / precision / recall in %, Shape positive)", "",
+              "| Protocol | Model | Train acc. | Train prec. | Train rec. | Test acc. | Test prec. | Test rec. |",
+              "|---|---|--:|--:|--:|--:|--:|--:|"]
+    by_config: dict[tuple[str, str, str], dict[str, dict[str, float]]] = {}
+    for r in ablation["rows"]:
+        by_config.setdefault((r["protocol"], r["model"], r["subset"]), {})[r["split"]] = r
+    for (protocol, model, subset), splits in by_config.items():
+        cells = [f"{100 * splits[s][m]:.2f}" for s in ("train", "test") for m in ("accuracy", "precision", "recall")]
+        lines.append(f"| {protocol} | {model}_{SUBSET_LABELS.get(subset, subset)} | " + " | ".join(cells) + " |")
+    lines.append("")
+    for protocol, split in ablation["splits"].items():
+        held_out = f"; test sketches: {', '.join(split['test_sketches'])}" if protocol == "sketch_split" else ""
+        lines.append(f"{protocol}: {split['n_train']} training / {split['n_test']} test strokes{held_out}")
+    return "\n".join(lines)
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    store, record = _run_targets(args, REPORT_TARGETS, progress=not args.json)
+    relevance = _artifact(store, record, "*", "relevance")
+    ablation = _artifact(store, record, "*", "ablation")
+    if args.json:
+        print(json.dumps(report_json(relevance, ablation), indent=2))
+    else:
+        print(report_markdown(relevance, ablation))
+    return 0
+
+
+def cmd_classify(args: argparse.Namespace) -> int:
+    """Classify sketch files with the dataset's final models (and the fallback when needed)."""
+    from nodes.classify.classify_strokes import classify_strokes
+    from nodes.features.stroke_features import stroke_features
+    from nodes.sketch.import_sketch import import_sketch
+
+    store, record = _run_targets(args, ("classifier",), progress=False)
+    classifier = _artifact(store, record, "*", "classifier")
+    results, status = [], 0
+    for name in args.files:
+        path = Path(name)
+        try:
+            sketch = import_sketch(path.read_bytes(), path.name, format=args.format)
+            types = classify_strokes(stroke_features(sketch), classifier)
+        except (OSError, InputError, ValueError) as exc:  # one bad file never stops the others
+            print(f"s2s: error: {path}: {exc}", file=sys.stderr)
+            status = 2
+            continue
+        n = len(types.predicted)
+        shape = int(types.predicted.sum())
+        results.append({"file": str(path), "strokes": n, "shape": shape, "scribble": n - shape,
+                        "shape_share": shape / max(n, 1), "fallback": int(types.fallback.sum()),
+                        "model": types.model, "reason": types.reason,
+                        "features": list(types.fallback_features if types.fallback.all() else types.features)})
+    if args.json:
+        print(json.dumps(results, indent=2))
+    else:
+        for r in results:
+            print(f"{r['file']}: {r['strokes']} strokes: {r['shape']} Shape ({100 * r['shape_share']:.1f} %), "
+                  f"{r['scribble']} Scribble; {r['model']}, features {', '.join(r['features'])}"
+                  + (f"; {r['reason']}" if r["reason"] else ""))
+    return status
+
+
+def add_classifier_command(sub: Any, common: Callable[..., None]) -> None:
+    parser = sub.add_parser("classifier", help="the Shape/Scribble stroke classifier")
+    csub = parser.add_subparsers(dest="classifier_command", required=True)
+    p = csub.add_parser("report", help="the relevance table and the ablation results (markdown or --json)")
+    common(p, pipeline=False)
+    p.add_argument("--dataset", default=DEFAULT_NAME, help="dataset variant name (see `s2s dataset build`)")
+    p.set_defaults(func=cmd_report)
+    p = csub.add_parser("classify", help="classify the strokes of sketch files with the dataset's final model")
+    common(p, pipeline=False)
+    p.add_argument("files", nargs="+", metavar="FILE")
+    p.add_argument("--dataset", default=DEFAULT_NAME, help="dataset variant whose classifier to use")
+    p.add_argument("--format", choices=("auto", "s2s", "cassie", "curves", "obj"), default="auto")
+    p.set_defaults(func=cmd_classify)
+
+
+def bench_classifier(args: argparse.Namespace) -> dict[str, Any]:
+    """Feature extraction (P09_04, whole dataset), inference, and the cold / cached grid searches."""
+    from nodes.classify.classify_strokes import classify_strokes
+    from nodes.features.stroke_features import stroke_features
+
+    with tempfile.TemporaryDirectory(prefix="s2s-bench-classifier-") as tmp:
+        store = Store(os.path.join(tmp, "store"))
+        scheduler = _scheduler(args)
+        overrides = _overrides({"seed": 0, "noise_scale": 1.0})
+        t = time.perf_counter()
+        record = run(dataset_job(), store, overrides, scheduler=scheduler, progress=False)
+        cold = time.perf_counter() - t
+        t = time.perf_counter()
+        warm = run(dataset_job(), store, overrides, scheduler=scheduler, progress=False)
+        warm_s = time.perf_counter() - t
+        seconds = {e["node"]: e["seconds"] for e in record["executions"] if e["item"] == "*"}
+        sketches = {e["item"]: store.load(e["outputs"]["sketch"]) for e in record["executions"]
+                    if e["node"] == "simulate_sketch"}
+        classifier = _artifact(store, record, "*", "classifier")
+        scores = _artifact(store, record, "*", "classification_scores")
+        failed = record["summary"]["failed"]
+    big = sketches["P09_04"]
+    p09 = _best_of(5, lambda: stroke_features(big))
+    table = stroke_features(big)
+    infer = _best_of(3, lambda: classify_strokes(table, classifier))
+    t = time.perf_counter()
+    for sketch in sketches.values():
+        stroke_features(sketch)
+    whole = time.perf_counter() - t
+    return {
+        "scheduler": scheduler.describe(),
+        "features_P09_04_s": round(p09, 4), "P09_04_strokes": int(big.n_strokes),
+        "P09_04_vertices": int(len(big.positions)), "target_features_P09_04_s": 0.3,
+        "classify_P09_04_s": round(infer, 4),
+        "features_dataset_s": round(whole, 3), "dataset_strokes": int(sum(s.n_strokes for s in sketches.values())),
+        "ablation_study_s": round(seconds["ablation_study"], 2), "train_classifier_s": round(seconds["train_classifier"], 2),
+        "grid_search_total_s": round(seconds["ablation_study"] + seconds["train_classifier"], 2),
+        "target_grid_search_s": 120.0,
+        "dataset_job_cold_s": round(cold, 2), "dataset_job_cached_s": round(warm_s, 2),
+        "cached_executions": warm["summary"]["cached"], "executions": warm["summary"]["nodes"],
+        "crossfit_accuracy": round(float(scores["accuracy"]), 4), "failed": failed,
+        "paper_features_plus_inference_P09_04_s": 284.5,
+    }
+
+
+def _best_of(k: int, func: Callable[[], Any]) -> float:
+    best = float("inf")
+    for _ in range(k):
+        t = time.perf_counter()
+        func()
+        best = min(best, time.perf_counter() - t)
+    return best

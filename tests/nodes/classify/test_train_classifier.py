@@ -1,0 +1,101 @@
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from nodes.classify.classify_strokes import classify_strokes
+from nodes.classify.train_classifier import train_classifier
+from nodes.classify.training_set import training_set
+from nodes.features.feature_table import FeatureTable
+
+from .conftest import make_table
+
+SMALL = {"rf_n_estimators": (10,), "rf_min_samples_leaf": (1,), "n_folds": 3, "cv_folds": 2}
+
+
+@pytest.fixture
+def classifier(tables, relevance):
+    return train_classifier(training_set(tables), relevance, **SMALL)
+
+
+def test_one_fold_model_per_fold_and_final_models(classifier, tables):
+    assert classifier.model == "RF" and classifier.subset == "GEO|STY" and classifier.fallback_subset == "GEO"
+    assert len(classifier.folds) == 3 and len(classifier.folds_fallback) == 3
+    assert set(classifier.sketch_fold) == set(tables) and set(classifier.sketch_fold.values()) == {0, 1, 2}
+    assert set(classifier.fold_of) == {t.digest() for t in tables.values()}
+    assert classifier.training_hash == training_set(tables).content_hash
+    assert classifier.fallback_features == ("Dist", "Length", "Straightness")
+    assert {"GEO|STY final", "GEO final", "GEO|STY fold 0"} <= set(classifier.best_params)
+    # fold k trains on the other folds' sketches only
+    n_per_sketch = 40
+    for k in range(3):
+        held = sum(1 for f in classifier.sketch_fold.values() if f == k)
+        assert classifier.best_params[f"GEO|STY fold {k}"]["n_train"] == (6 - held) * n_per_sketch
+
+
+def test_training_is_deterministic(tables, relevance, classifier):
+    again = train_classifier(training_set(tables), relevance, n_jobs=1, **SMALL)
+    assert bytes(again.final) == bytes(classifier.final)
+    np.testing.assert_array_equal(again.folds.values, classifier.folds.values)
+
+
+def test_a_training_sketch_gets_the_model_of_its_own_fold(classifier, tables):
+    types = classify_strokes(tables["S02"], classifier)
+    assert types.model.startswith(f"cross-fitted: fold {classifier.sketch_fold['S02']} of 3")
+    np.testing.assert_array_equal(types.stroke_id, tables["S02"].stroke_id)
+    known = tables["S02"].label >= 0
+    assert (types.predicted[known] == tables["S02"].label[known]).mean() > 0.9
+    assert not types.fallback.any() and types.reason == ""
+    assert ((types.p_shape >= 0) & (types.p_shape <= 1)).all()
+    np.testing.assert_array_equal(types.predicted, (types.p_shape > 0.5).astype(np.int8))
+    assert (types.probability >= 0.5).all()
+
+
+def test_a_new_sketch_gets_the_final_model(classifier):
+    new = make_table(np.random.default_rng(99))
+    types = classify_strokes(new, classifier)
+    assert types.model == "final model (6 training sketches)"
+    assert (types.predicted[new.label >= 0] == new.label[new.label >= 0]).mean() > 0.9
+
+
+def _without(table: FeatureTable, names, rows=slice(None)) -> FeatureTable:
+    values = table.values.copy()
+    for n in names:
+        values[rows, table.names.index(n)] = np.nan
+    return FeatureTable(table.names, values, table.stroke_id, table.label, table.geo, table.sty, table.missing)
+
+
+def test_no_stylus_data_means_the_geo_model_for_every_stroke(classifier):
+    new = _without(make_table(np.random.default_rng(5)), ("AvgSpeed", "Duration", "ColorShift", "AvgPressure"))
+    types = classify_strokes(new, classifier)
+    assert types.fallback.all()
+    assert "lacks ['AvgSpeed', 'ColorShift', 'Duration']" in types.reason and "GEO model" in types.reason
+    assert (types.predicted[new.label >= 0] == new.label[new.label >= 0]).mean() > 0.9
+
+
+def test_a_stroke_missing_one_value_alone_goes_to_the_geo_model(classifier):
+    new = _without(make_table(np.random.default_rng(6)), ("Duration",), rows=[3])
+    types = classify_strokes(new, classifier)
+    assert types.fallback.tolist() == [i == 3 for i in range(new.n_strokes)]
+    assert types.reason.startswith("1 strokes lack a value")
+
+
+def test_missing_geo_values_are_an_error_naming_the_stroke(classifier):
+    new = _without(make_table(np.random.default_rng(8)), ("Duration", "Length"), rows=[4])
+    with pytest.raises(ValueError, match=r"stroke 40: expected values for the fallback model's features .*\['Length'\]"):
+        classify_strokes(new, classifier)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"model": "XGBRF"}, "expected model 'RF'"),
+        ({"subset": "ALL"}, "expected subset in"),
+        ({"fallback_subset": "geo"}, "expected fallback_subset in"),
+        ({"n_folds": 7}, "n_folds <= 6 sketches"),
+        ({"n_folds": 1}, "2 <= n_folds"),
+    ],
+)
+def test_rejects(tables, relevance, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        train_classifier(training_set(tables), relevance, **{**SMALL, **kwargs})

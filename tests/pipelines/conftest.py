@@ -1,0 +1,31 @@
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from pipelines.dataset import dataset_job
+from s2s_graph.executor import Scheduler, run
+from s2s_graph.store import Store
+
+#: One-point grids keep the classifier's grid searches to seconds in tests; the dataset-wide
+#: figures with the default grids come from `s2s classifier report` and `s2s bench classifier`.
+SMALL_GRIDS = {
+    "ablation_study": {"rf_n_estimators": [50], "rf_min_samples_leaf": [1], "xgbrf_n_estimators": [50],
+                       "xgbrf_max_depth": [6]},
+    "train_classifier": {"rf_n_estimators": [50], "rf_min_samples_leaf": [1]},
+}
+SMALL_GRID_SETS = [f"--set={n}.{p}={','.join(map(str, v))}" for n, ps in SMALL_GRIDS.items() for p, v in ps.items()]
+CASSIE = Path(__file__).resolve().parents[2].parent / "shared" / "datasets" / "cassie-sample"
+
+
+@pytest.fixture(scope="session")
+def built(tmp_path_factory):
+    """All 47 sketches and every dataset-level artifact (small grids), in one store."""
+    store = Store(str(tmp_path_factory.mktemp("dataset") / "store"))
+    record = run(dataset_job(), store, SMALL_GRIDS, scheduler=Scheduler("processes", workers=2), progress=False)
+    return store, record
+
+
+def artifact(store, record, item, name):
+    return store.load(next(e["outputs"][name] for e in record["executions"] if e["item"] == item and name in e["outputs"]))

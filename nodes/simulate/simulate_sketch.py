@@ -61,6 +61,35 @@ def _free_edge_canvas(polyline: np.ndarray) -> Canvas:
     return Canvas("plane", canvas_transform(polyline.mean(axis=0), d, y, size=(2 * length, 2 * length, 1.0)))
 
 
+def _ring_canvas(polyline: np.ndarray) -> Canvas:
+    """A plane canvas containing a planar ring of curved edges (a dome's ring), facing up.
+
+    A designer draws a whole circle on a plane placed in it (a dome's base on the ground
+    plane), seen from above; no face's own canvas holds the whole ring without a seam.
+    """
+    centre = polyline.mean(axis=0)
+    x, y, _ = np.linalg.svd(polyline - centre, full_matrices=False)[2]
+    if np.cross(x, y)[2] < 0:  # the canvas normal (local z) points up, or to +z for a vertical ring
+        y = -y
+    size = 2.0 * float(np.ptp(polyline, axis=0).max())
+    return Canvas("plane", canvas_transform(centre, x, y, size=(size, size, 1.0)))
+
+
+def _side_plane(canvas: Canvas, side: tuple[int, float]) -> Canvas:
+    """A plane canvas on one side of a cube canvas, 1.5 times the side's extent.
+
+    A face's whole outline runs along its cube side's border, where the pen keeps slipping
+    off onto the neighbouring sides, seen edge-on from in front of the face (the rays would
+    skid metres along them): an outline drawn in one go is drawn on a plane placed on the side.
+    """
+    t = canvas.transform
+    axis, sign = side
+    keep = [a for a in range(3) if a != axis]
+    x, y = t[:3, keep[0]], t[:3, keep[1]]
+    size = (1.5 * float(np.linalg.norm(x)), 1.5 * float(np.linalg.norm(y)), 1.0)
+    return Canvas("plane", canvas_transform(t[:3, 3] + 0.5 * sign * t[:3, axis], x, y, size=size))
+
+
 def _alternate_canvas(canvas: Canvas, side: tuple[int, float], rng: np.random.Generator, size: float) -> Canvas | None:
     """Another canvas on the same surface: the designer filled a face from a second canvas."""
     t = canvas.transform
@@ -154,7 +183,7 @@ def simulate_sketch(spec: Mapping[str, Any], *, seed: int = 0, noise_scale: floa
     canvases = _Canvases()
     for f in bp.faces:
         canvases.id(f.canvas)
-    free_canvas: dict[int, Canvas] = {}
+    free_canvas: dict[Any, Canvas] = {}  # per free edge id, and per ring ("ring", *edges)
     alternate: dict[int, Canvas | None] = {}
     regions: dict[int, Any] = {}
     strokes: list[tuple[int, DrawnStroke, float, tuple[int, ...], int]] = []
@@ -197,9 +226,15 @@ def _shape(bp, stroke: ShapeStroke, rng, style: Style, noise_scale, width, scale
     if stroke.face >= 0:
         canvas = bp.faces[stroke.face].canvas
         side = face_side(bp, stroke.face)
+    elif stroke.closed:  # a ring of curved edges: on a plane canvas through it
+        canvas = free_canvas.setdefault(("ring", *sorted(stroke.edges)), _ring_canvas(polyline))
+        side = (2, 1.0)
     else:
         canvas = free_canvas.setdefault(stroke.edges[0], _free_edge_canvas(bp.edges[stroke.edges[0]]))
         side = (2, 1.0)
+    drawn_on = canvas
+    if stroke.closed and canvas.type == "cube" and set(stroke.edges) & set(bp.faces[stroke.face].outer):
+        drawn_on = free_canvas.setdefault(("side", stroke.face), _side_plane(canvas, side))
     uv = canvas_uv(polyline, canvas.type, canvas.transform, cube_side=side[0] if canvas.type == "cube" else None)
     path = shape_path(uv, rng, width=width, lateral_dev=style.lateral_dev * noise_scale,
                       end_error=style.end_error * noise_scale, hook_prob=style.hook_prob if noise_scale > 0 else 0.0)
@@ -208,7 +243,7 @@ def _shape(bp, stroke: ShapeStroke, rng, style: Style, noise_scale, width, scale
     # paper: Shape strokes are drawn "more deliberately with a slower pace"), however short
     samples, t = timing(path, speed=speed, hz=style.sample_hz, t0=clock, min_movement=0.2)
     samples = _jitter(samples, rng, style.jitter * width * noise_scale)
-    drawn = draw_on_canvas(samples, t, canvas, canvas, canvases.id(canvas), rng, scale, side)
+    drawn = draw_on_canvas(samples, t, canvas, drawn_on, canvases.id(drawn_on), rng, scale, side)
     return drawn, width, stroke.edges, stroke.face
 
 

@@ -41,6 +41,7 @@ class Style:
     colour_scribble: tuple[float, float, float]
     colour_noise: tuple[float, float, float]
     face_tones: float  # 0, or the spread of a per-face tone added to the Scribble colour
+    closed_stroke_prob: float  # a small closed edge cycle (face/opening boundary, ring) drawn in one stroke
 
 
 def participant_style(participant: str, *, seed: int = 0) -> Style:
@@ -87,4 +88,13 @@ def participant_style(participant: str, *, seed: int = 0) -> Style:
         colour_noise=tuple(float(c) for c in palette[2]),
         # many shade each face in its own tone, which sets Scribbles apart from their neighbours
         face_tones=float(rng.uniform(0.15, 0.3)) if rng.uniform() < 0.6 else 0.0,
+        # drawn last so that every other habit keeps its value. Designers often outline a
+        # small closed shape -- a window, an opening, a small polygonal face, a circle or the
+        # ring of a dome -- in one continuous movement ending where it began (a circle is
+        # hardly ever drawn as arcs between its junctions). That is a habit of some people
+        # more than of others, and most boundaries are still drawn edge by edge (corners are
+        # natural places to lift the pen, and long strokes over 2-3 edges are rarer still,
+        # 5-15 %): so a minority of the eligible cycles, 10-35 % of them per person -- above
+        # the long-stroke habit, as a small closed shape is the easiest one to draw in one go
+        closed_stroke_prob=float(rng.uniform(0.1, 0.35)),
     )

@@ -25,6 +25,12 @@ def test_run_json_summary_and_warm_rerun(capsys, warm_store):
     assert set(summary["by_node"]["smooth"]) >= {"computed", "cached", "cutoff", "failed"}
 
 
+def test_run_target_runs_only_its_ancestors(capsys, warm_store):
+    code, summary = _json(capsys, ["run", "toy", "--store", warm_store.url, "--scheduler", "sync", "--json",
+                                   "--target", "spectrum"])
+    assert code == 0 and summary["nodes"] == 80 and set(summary["by_node"]) == {"make_signal", "spectrum"}
+
+
 def test_plan_predicts_the_run(capsys, warm_store):
     args = ["--store", warm_store.url, "--set", "smooth.window=9", "--scheduler", "sync", "--json"]
     _, planned = _json(capsys, ["plan", "toy", *args])
@@ -63,6 +69,7 @@ def test_failure_exit_status_and_message(capsys, warm_store):
     [
         (["run", "toy", "--set", "smooth.windo=3"], "did you mean 'window'"),
         (["run", "tyo"], "unknown pipeline 'tyo' (did you mean 'toy'"),
+        (["run", "toy", "--target", "spectrm"], "unknown target 'spectrm' (did you mean 'spectrum'"),
         (["run", "toy", "--scheduler", "sync", "--cluster", "local:2"], "expected one of"),
     ],
 )

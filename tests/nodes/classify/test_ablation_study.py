@@ -40,7 +40,7 @@ def test_grid_choice_is_recorded(result):
 
 def test_deterministic_in_seed(tables, relevance):
     data = training_set(tables)
-    kwargs = {"cv_folds": 2, "models": ("RF",), "protocols": ("stroke_split",), **SMALL}
+    kwargs = {"cv_folds": 2, "protocols": ("sketch_split",), **SMALL}
     assert ablation_study(data, relevance, **kwargs) == ablation_study(data, relevance, n_jobs=1, **kwargs)
 
 

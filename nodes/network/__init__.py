@@ -1,0 +1,1 @@
+"""Curve network formation: Shape stroke preprocessing, clustering, consolidation, topology."""

@@ -1,0 +1,196 @@
+"""Y-junction splitting and diameter-path ordering on a spanning tree of thinned points.
+
+Private helpers of :func:`~nodes.network.consolidate_clusters.consolidate_clusters`.
+Written by hand: scipy gives traversals and shortest paths, not branch lengths or splits.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import sparse
+from scipy.sparse.csgraph import breadth_first_order, connected_components, dijkstra
+from scipy.spatial import cKDTree
+
+
+@dataclass(frozen=True)
+class Piece:
+    """A bifurcation-free part of a tree: vertex indices and the junction vertices among
+    them (ends shared with other pieces)."""
+
+    vertices: np.ndarray
+    junctions: tuple[int, ...]
+
+
+def _branch_lengths(tree: sparse.csr_matrix) -> list[tuple[int, np.ndarray, np.ndarray]]:
+    """For every vertex of degree >= 3 of a (connected) tree: its neighbours and the total
+    edge length of the branch through each (edge to the neighbour included)."""
+    n = tree.shape[0]
+    degree = np.diff(tree.indptr)
+    if n < 4 or degree.max(initial=0) < 3:
+        return []
+    order, pred = breadth_first_order(tree, 0, directed=False, return_predecessors=True)
+    parent_edge = np.zeros(n)
+    child = order[1:]
+    parent_edge[child] = np.asarray(tree[child, pred[child]]).ravel()
+    below = np.zeros(n)  # total length of the subtree under each vertex
+    for u in order[:0:-1]:
+        below[pred[u]] += below[u] + parent_edge[u]
+    total = below[order[0]]
+    out = []
+    for v in np.flatnonzero(degree >= 3):
+        nbrs = tree.indices[tree.indptr[v] : tree.indptr[v + 1]]
+        lengths = np.where(pred[nbrs] == v, below[nbrs] + parent_edge[nbrs], total - below[v])
+        out.append((int(v), nbrs, lengths))
+    return out
+
+
+def _branches(tree: sparse.csr_matrix, v: int) -> np.ndarray:
+    """Component label of every vertex once ``v`` is removed (``v`` gets its own label)."""
+    cut = tree.tolil(copy=True)
+    cut[v, :] = 0
+    cut[:, v] = 0
+    _, labels = connected_components(cut.tocsr(), directed=False)
+    return labels
+
+
+def _reach(points: np.ndarray, labels: np.ndarray, branch: int) -> float:
+    """How far a branch gets from the rest of the tree: the largest distance from one of
+    its points to the nearest point outside it."""
+    inside = labels == branch
+    return float(cKDTree(points[~inside]).query(points[inside])[0].max())
+
+
+def _junction_test(tree, points, v, nbrs, lengths, ratio, min_reach):
+    """(T_min / T_max over the significant branches, labels, significant mask) or None."""
+    labels = _branches(tree, v)
+    reach = np.array([_reach(points, labels, labels[u]) for u in nbrs])
+    significant = (reach >= min_reach) & (lengths > 0)
+    if significant.sum() < 3:
+        return None
+    t = lengths[significant]
+    r = float(t.min() / t.max())
+    return (r, labels, significant) if r >= ratio else None
+
+
+def split_at_junctions(
+    tree: sparse.csr_matrix, points: np.ndarray, *, ratio: float, min_reach: float
+) -> list[Piece]:
+    """Split a tree at its Y-junctions into bifurcation-free pieces.
+
+    A vertex of degree >= 3 of the whole tree is a junction when at least 3 of its branches
+    (the subtrees left by removing it) are *significant* — the branch gets farther than
+    ``min_reach`` from every point of the rest of the tree, so a strand running alongside
+    the others (an over-sketched stroke the thinning did not merge) or a short spur is not
+    a branch — and T_min / T_max >= ``ratio`` over the significant branches, T being a
+    branch's total edge length including the edge to the vertex (the paper's test;
+    ``min_reach = 0`` counts every branch, which is the paper's test alone). The ratio is
+    taken on the whole cluster tree, as in the paper, not on the pieces left after a split.
+
+    Junctions are split in decreasing order of their ratio (ties: lowest index): each
+    significant branch (within the current piece) becomes a piece with the junction vertex
+    attached as an end; every other branch joins the significant branch holding most of
+    the nearest neighbours of its points. Each piece is split again at the junctions it
+    still holds inside. Pieces are returned depth first.
+    """
+    n = tree.shape[0]
+    accepted = {}
+    for v, nbrs, lengths in _branch_lengths(tree):
+        test = _junction_test(tree, points, v, nbrs, lengths, ratio, min_reach)
+        if test is not None:
+            accepted[v] = test[0]
+    order = sorted(accepted, key=lambda v: (-accepted[v], v))
+    return _split(tree, points, np.arange(n), (), order, min_reach)
+
+
+def _split(tree, points, vertices, junctions, order, min_reach) -> list[Piece]:
+    inside = {int(g): k for k, g in enumerate(vertices)}
+    local = tree[vertices][:, vertices].tocsr()
+    p = points[vertices]
+    for g in order:
+        if g not in inside or g in junctions:
+            continue
+        v = inside[g]
+        nbrs = local.indices[local.indptr[v] : local.indptr[v + 1]]
+        if len(nbrs) < 3:
+            continue
+        labels = _branches(local, v)
+        reach = np.array([_reach(p, labels, labels[u]) for u in nbrs])
+        significant = reach >= min_reach
+        if significant.sum() < 3:
+            continue
+        heads = labels[nbrs[significant]]
+        owner = {int(h): int(h) for h in heads}
+        head_mask = np.isin(labels, heads)
+        kd = cKDTree(p[head_mask])
+        head_labels = labels[head_mask]
+        for u in nbrs[~significant]:
+            members = labels == labels[u]
+            _, nearest = kd.query(p[members])
+            owner[int(labels[u])] = int(np.bincount(head_labels[nearest]).argmax())
+        pieces = []
+        for h in heads:
+            mask = np.isin(labels, [b for b, o in owner.items() if o == int(h)])
+            mask[v] = True
+            sub = vertices[mask]
+            kept = set(sub.tolist())
+            inherited = tuple(j for j in junctions if j in kept)
+            pieces.extend(_split(tree, points, sub, inherited + (g,), order, min_reach))
+        return pieces
+    return [Piece(vertices, junctions)]
+
+
+def order_piece(tree: sparse.csr_matrix, piece: Piece, points: np.ndarray, radius: float) -> np.ndarray:
+    """Indices of the piece's vertices in order along its tree path.
+
+    The path is the diameter of the piece's tree (farthest vertex from vertex 0, then the
+    farthest from that one, by tree distance), except that junction vertices must be ends
+    so the curves of a split cluster meet there: one junction → the path from it to the
+    vertex farthest from it; two or more → the path between the two first. Vertices off
+    the path within ``radius`` of it are inserted at the arc length of their projection on
+    the path polyline (ties keep the path vertex first); the others (spurs) are dropped.
+    """
+    vertices = piece.vertices
+    if len(vertices) == 1:
+        return vertices.copy()
+    local = tree[vertices][:, vertices].tocsr()
+    index = {int(g): k for k, g in enumerate(vertices)}
+    js = [index[j] for j in piece.junctions]
+    if len(js) >= 2:
+        start, end = js[0], js[1]
+    else:
+        start = js[0] if js else int(np.argmax(dijkstra(local, directed=False, indices=0)))
+        end = None
+    dist, pred = dijkstra(local, directed=False, indices=start, return_predecessors=True)
+    if end is None:
+        end = int(np.argmax(dist))
+    path = [end]
+    while path[-1] != start:
+        path.append(int(pred[path[-1]]))
+    path = np.array(path[::-1])
+    p = points[vertices]
+    on_path = np.zeros(len(vertices), bool)
+    on_path[path] = True
+    off = np.flatnonzero(~on_path)
+    chain = p[path]
+    seg_len = np.linalg.norm(np.diff(chain, axis=0), axis=1)
+    arc = np.concatenate([[0.0], np.cumsum(seg_len)])
+    keys = [arc]
+    items = [path]
+    if off.size and len(path) >= 2:
+        a, b = chain[:-1], chain[1:]
+        ab = b - a
+        denom = np.maximum((ab * ab).sum(axis=1), 1e-300)
+        rel = p[off][:, None, :] - a[None]
+        t = np.clip((rel * ab[None]).sum(axis=2) / denom[None], 0.0, 1.0)
+        foot = a[None] + t[..., None] * ab[None]
+        d = np.linalg.norm(p[off][:, None, :] - foot, axis=2)
+        seg = np.argmin(d, axis=1)
+        close = d[np.arange(off.size), seg] <= radius
+        keys.append(arc[seg[close]] + t[np.arange(off.size), seg][close] * seg_len[seg[close]])
+        items.append(off[close])
+    key = np.concatenate(keys)
+    item = np.concatenate(items)
+    first = np.concatenate([np.zeros(len(path)), np.ones(len(item) - len(path))])
+    order = np.lexsort((first, key))
+    return vertices[item[order]]

@@ -1,0 +1,268 @@
+"""Cluster Shape strokes depicting the same edge (matching sequences, Score_Shape, DBSCAN)."""
+from __future__ import annotations
+
+import numpy as np
+from scipy import sparse
+from scipy.spatial import cKDTree
+from sklearn.cluster import DBSCAN
+
+from .preprocessed_strokes import PreprocessedStrokes
+from .shape_clusters import ShapeClusters
+
+# Distances of exactly 0 (score 1) are stored as this value so that they stay stored
+# entries of the sparse matrix (a pair absent from it counts as "far apart").
+_STORED_ZERO = 1e-12
+
+
+def cluster_shape_strokes(
+    strokes: PreprocessedStrokes,
+    *,
+    radius_scale: float = 1.5,
+    min_samples: int = 1,
+    eps: float | None = None,
+    eps_fallback: float = 0.1,
+    min_sequence: int = 2,
+    knee_min_span: float = 0.1,
+) -> ShapeClusters:
+    """Group the Shape strokes into clusters, one per depicted edge.
+
+    **Matching sequences.** For strokes *i*, *j* with widths w_i, w_j the matching radius
+    is ``r = radius_scale × min(w_i, w_j)``. The points of *i* that have a point of *j*
+    within *r* (Euclidean), split into maximal runs of consecutive point indices along *i*,
+    are the matching sequences of *i* against *j*; the points of *j* within *r* of a run
+    are its corresponding points. Runs shorter than ``min_sequence`` points are ignored
+    (a single grazing point is noise, not a shared edge). Points are compared point to
+    point, as in the paper, so the resampling spacing of the strokes should be at most
+    about *r* — coarser sampling misses matches between coincident strokes.
+
+    **Score.** Score_Shape(i → j) is the mean, over the matching sequences, of
+    ``|t̄_i · t̄_j|``, with t̄_i the normalised mean tangent of the run on *i* and t̄_j the
+    normalised mean tangent of its corresponding points on *j*; 0 without a sequence.
+    The absolute value is our reading: strokes drawn in opposite directions depict the
+    same edge, and the paper states that scores lie in [0, 1]. The score is made
+    symmetric as the average of Score(i → j) and Score(j → i) (both come from one
+    KD-tree query).
+
+    **Candidate pairs.** Only pairs whose axis-aligned bounding boxes are within *r* of
+    each other are examined: a KD-tree over the box centres proposes pairs whose centres
+    are within ``h_i + h_max + radius_scale × w_i`` (h: half-diagonal), then the exact
+    box gap is checked; every other pair scores 0.
+
+    **DBSCAN.** Distances ``D = 1 − score`` for pairs scoring above 0 go into a sparse
+    CSR matrix (``metric="precomputed"``); scikit-learn treats pairs absent from it as
+    farther apart than any ε. A distance of exactly 0 (score 1) is stored as 1e-12 so it
+    stays a stored entry (so a given ``eps`` below 1e-12 would not join such pairs).
+    scikit-learn counts the stroke itself in ``min_samples``; with the default 1 the
+    clusters are the connected components of the graph ``D <= ε``. Noise strokes
+    (label −1) become singleton clusters, and clusters are numbered 0..K−1 in the order
+    of their first stroke.
+
+    **ε.** When ``eps`` is None, ε is the knee of the k-distance plot with k = 1: each
+    stroke's distance to its nearest other stroke (strokes with no scored pair are left
+    out), sorted ascending, located with Kneedle (Satopää et al. 2011): the curve is
+    normalised to [0, 1]², and for this convex increasing curve the knee is the argmax
+    of ``x − y`` (kneed's ``y − x`` after its flip of convex curves), ε its distance.
+    ``eps_fallback`` is used instead when the curve has fewer than 3 points, rises by
+    less than ``knee_min_span`` (all strokes' nearest neighbours are alike, so there is
+    no outlier to cut off — Kneedle would otherwise find a "knee" in noise), or has no
+    point below the diagonal. The paper's exact rule (its supplementary material) is
+    not available.
+
+    Parameters
+    ----------
+    strokes : PreprocessedStrokes
+        The Shape strokes, each resampled with unit tangents.
+    radius_scale : float, default 1.5
+        Matching radius as a multiple of the thinner stroke's width (the paper's 1.5).
+    min_samples : int, default 1
+        DBSCAN ``min_samples`` (counting the stroke itself).
+    eps : float or None, default None
+        DBSCAN ε in distance units (0, 1]; None takes it from the knee.
+    eps_fallback : float, default 0.1
+        ε when no knee is found (score >= 0.9, a mean tangent angle of about 26°); an
+        assumption, the paper gives none.
+    min_sequence : int, default 2
+        Minimum number of consecutive points of a matching sequence.
+    knee_min_span : float, default 0.1
+        Minimum rise (distance units) of the 1-NN curve for its knee to be used.
+
+    Returns
+    -------
+    ShapeClusters
+
+    Raises
+    ------
+    ValueError
+        A parameter out of range, or strokes whose points are not (k_i, 3) or whose widths
+        are not positive.
+    """
+    _check_parameters(radius_scale, min_samples, eps, eps_fallback, min_sequence, knee_min_span)
+    m = strokes.n_strokes
+    points = np.asarray(strokes.points.values, dtype=np.float64)
+    tangents = np.asarray(strokes.tangents.values, dtype=np.float64)
+    width = np.asarray(strokes.width, dtype=np.float64)
+    if points.ndim != 2 or points.shape[1] != 3:
+        raise ValueError(f"expected points of shape (k, 3), got {points.shape}")
+    if tangents.shape != points.shape:
+        raise ValueError(f"expected tangents of shape {points.shape}, got {tangents.shape}")
+    if not np.all(np.isfinite(width) & (width > 0)):
+        raise ValueError(f"expected positive finite widths, got {width[~(np.isfinite(width) & (width > 0))][:3]}")
+    offsets = np.asarray(strokes.points.offsets, dtype=np.int64)
+    if np.any(np.diff(offsets) < 1):
+        empty = int(np.argmin(np.diff(offsets)))
+        raise ValueError(f"expected at least one point per stroke, got none in stroke {int(strokes.stroke_id[empty])}")
+    stroke_id = np.asarray(strokes.stroke_id, np.int64).copy()
+
+    candidates = _candidate_pairs(points, offsets, width, radius_scale)
+    trees = [cKDTree(points[offsets[i] : offsets[i + 1]]) for i in range(m)]
+    scores = np.zeros(len(candidates))
+    for row, (i, j) in enumerate(candidates):
+        r = radius_scale * min(width[i], width[j])
+        near = trees[i].sparse_distance_matrix(trees[j], r, output_type="ndarray")
+        if near.size == 0:
+            continue
+        a = near["i"].astype(np.int64)
+        b = near["j"].astype(np.int64)
+        t_i = tangents[offsets[i] : offsets[i + 1]]
+        t_j = tangents[offsets[j] : offsets[j + 1]]
+        forward = _directional_score(a, b, t_i, t_j, min_sequence)
+        backward = _directional_score(b, a, t_j, t_i, min_sequence)
+        scores[row] = 0.5 * (forward + backward)
+    keep = scores > 0
+    pairs, scores = candidates[keep], np.minimum(scores[keep], 1.0)
+
+    if m == 0:
+        return ShapeClusters(
+            stroke_id=stroke_id, cluster=np.zeros(0, np.int64), n_clusters=0,
+            eps=float(eps if eps is not None else eps_fallback), eps_source="given" if eps is not None else "fallback",
+            pairs=pairs, scores=scores, n_candidates=len(candidates),
+        )
+    distance = np.maximum(1.0 - scores, _STORED_ZERO)
+    rows = np.concatenate([pairs[:, 0], pairs[:, 1]])
+    cols = np.concatenate([pairs[:, 1], pairs[:, 0]])
+    graph = sparse.csr_matrix((np.concatenate([distance, distance]), (rows, cols)), shape=(m, m))
+    graph.sort_indices()
+    if eps is not None:
+        eps_used, source = float(eps), "given"
+    else:
+        nearest = _nearest_distances(pairs, distance, m)
+        knee = _kneedle_knee(np.sort(nearest), min_span=knee_min_span)
+        eps_used, source = (float(eps_fallback), "fallback") if knee is None else (knee, "knee")
+    labels = DBSCAN(eps=eps_used, min_samples=min_samples, metric="precomputed").fit(graph).labels_
+    cluster = _relabel(np.asarray(labels, np.int64))
+    return ShapeClusters(
+        stroke_id=stroke_id, cluster=cluster, n_clusters=int(cluster.max()) + 1, eps=eps_used, eps_source=source,
+        pairs=pairs, scores=scores, n_candidates=len(candidates),
+    )
+
+
+def _check_parameters(
+    radius_scale: float, min_samples: int, eps: float | None, eps_fallback: float, min_sequence: int,
+    knee_min_span: float,
+) -> None:
+    if not (np.isfinite(radius_scale) and radius_scale > 0):
+        raise ValueError(f"expected radius_scale > 0, got {radius_scale}")
+    if isinstance(min_samples, bool) or not isinstance(min_samples, (int, np.integer)) or min_samples < 1:
+        raise ValueError(f"expected an integer min_samples >= 1, got {min_samples!r}")
+    if eps is not None and not (np.isfinite(eps) and eps > 0):
+        raise ValueError(f"expected eps > 0 or None, got {eps}")
+    if not (np.isfinite(eps_fallback) and eps_fallback > 0):
+        raise ValueError(f"expected eps_fallback > 0, got {eps_fallback}")
+    if isinstance(min_sequence, bool) or not isinstance(min_sequence, (int, np.integer)) or min_sequence < 1:
+        raise ValueError(f"expected an integer min_sequence >= 1, got {min_sequence!r}")
+    if not (np.isfinite(knee_min_span) and knee_min_span >= 0):
+        raise ValueError(f"expected knee_min_span >= 0, got {knee_min_span}")
+
+
+def _candidate_pairs(points: np.ndarray, offsets: np.ndarray, width: np.ndarray, radius_scale: float) -> np.ndarray:
+    """(c, 2) int64 pairs i < j whose bounding boxes are within the matching radius, sorted."""
+    m = len(offsets) - 1
+    if m < 2:
+        return np.zeros((0, 2), np.int64)
+    lo = np.minimum.reduceat(points, offsets[:-1], axis=0)
+    hi = np.maximum.reduceat(points, offsets[:-1], axis=0)
+    centre = 0.5 * (lo + hi)
+    half = 0.5 * np.linalg.norm(hi - lo, axis=1)
+    # Boxes within gap g have centres within h_i + h_j + g <= h_i + h_max + radius_scale * w_i.
+    reach = half + half.max() + radius_scale * width
+    neighbours = cKDTree(centre).query_ball_point(centre, reach)
+    lengths = np.fromiter((len(n) for n in neighbours), np.int64, count=m)
+    first = np.repeat(np.arange(m, dtype=np.int64), lengths)
+    second = np.concatenate([np.asarray(n, np.int64) for n in neighbours]) if lengths.sum() else first
+    mask = first < second
+    first, second = first[mask], second[mask]
+    gap = np.linalg.norm(np.maximum(0.0, np.maximum(lo[second] - hi[first], lo[first] - hi[second])), axis=1)
+    close = gap <= radius_scale * np.minimum(width[first], width[second])
+    pairs = np.stack([first[close], second[close]], axis=1)
+    return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
+
+
+def _directional_score(a: np.ndarray, b: np.ndarray, t_a: np.ndarray, t_b: np.ndarray, min_sequence: int) -> float:
+    """Score(i → j) from the point pairs (a on i, b on j) within the radius; 0 without a sequence."""
+    matched = np.unique(a)
+    breaks = np.flatnonzero(np.diff(matched) > 1) + 1
+    run_of_matched = np.zeros(len(matched), np.int64)
+    run_of_matched[breaks] = 1
+    run_of_matched = np.cumsum(run_of_matched)
+    n_runs = int(run_of_matched[-1]) + 1
+    run_length = np.bincount(run_of_matched, minlength=n_runs)
+    good = run_length >= min_sequence
+    if not good.any():
+        return 0.0
+    mean_a = _grouped_sum(t_a[matched], run_of_matched, n_runs)
+    # Corresponding points: each point of j counted once per run it is near.
+    run_of_pair = run_of_matched[np.searchsorted(matched, a)]
+    key = np.unique(run_of_pair * (len(t_b) + 1) + b)
+    run_b, point_b = np.divmod(key, len(t_b) + 1)
+    mean_b = _grouped_sum(t_b[point_b], run_b, n_runs)
+    norm_a = np.linalg.norm(mean_a, axis=1)
+    norm_b = np.linalg.norm(mean_b, axis=1)
+    ok = (norm_a > 1e-12) & (norm_b > 1e-12)  # a run whose tangents cancel (a hook) scores 0
+    dots = np.zeros(n_runs)
+    dots[ok] = np.abs(np.einsum("ij,ij->i", mean_a[ok], mean_b[ok])) / (norm_a[ok] * norm_b[ok])
+    return float(dots[good].mean())
+
+
+def _grouped_sum(values: np.ndarray, group: np.ndarray, n_groups: int) -> np.ndarray:
+    return np.stack([np.bincount(group, weights=values[:, c], minlength=n_groups) for c in range(3)], axis=1)
+
+
+def _nearest_distances(pairs: np.ndarray, distance: np.ndarray, m: int) -> np.ndarray:
+    """Each stroke's distance to its nearest other stroke, for the strokes with a scored pair."""
+    nearest = np.full(m, np.inf)
+    np.minimum.at(nearest, pairs[:, 0], distance)
+    np.minimum.at(nearest, pairs[:, 1], distance)
+    return nearest[np.isfinite(nearest)]
+
+
+def _kneedle_knee(curve: np.ndarray, *, min_span: float) -> float | None:
+    """Knee of an ascending convex curve (Kneedle, offline, hand-written: kneed is not installed).
+
+    Normalise x (rank) and y to [0, 1]; for a convex increasing curve the knee is the point
+    farthest below the diagonal, argmax of x − y. None when the curve is too short, too flat
+    (rise < min_span) or nowhere below the diagonal.
+    """
+    n = len(curve)
+    if n < 3:
+        return None
+    span = float(curve[-1] - curve[0])
+    if span <= 0 or span < min_span:
+        return None
+    x = np.arange(n) / (n - 1)
+    y = (curve - curve[0]) / span
+    difference = x - y
+    knee = int(np.argmax(difference))
+    if difference[knee] <= 0:
+        return None
+    return float(curve[knee])
+
+
+def _relabel(labels: np.ndarray) -> np.ndarray:
+    """Noise (−1) to singletons, then clusters numbered 0..K−1 by their first stroke."""
+    labels = labels.copy()
+    noise = np.flatnonzero(labels < 0)
+    labels[noise] = labels.max(initial=-1) + 1 + np.arange(len(noise))
+    _, first, inverse = np.unique(labels, return_index=True, return_inverse=True)
+    rank = np.empty(len(first), np.int64)
+    rank[np.argsort(first, kind="stable")] = np.arange(len(first))
+    return rank[inverse].astype(np.int64)

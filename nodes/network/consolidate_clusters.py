@@ -1,0 +1,264 @@
+"""Consolidate every Shape cluster into smooth curves (MLS thinning, Y-junction split, B-spline)."""
+from __future__ import annotations
+
+import numpy as np
+from scipy.interpolate import make_lsq_spline
+from scipy.spatial import cKDTree
+
+from s2s_graph.artifacts import Ragged
+
+from ._mls import emst, mls_thin, tree_neighbourhoods
+from ._tree import order_piece, split_at_junctions
+from .edge_curves import EdgeCurves
+from .preprocessed_strokes import PreprocessedStrokes
+from .shape_clusters import ShapeClusters
+
+_DEGREE = 3
+
+
+def consolidate_clusters(
+    strokes: PreprocessedStrokes,
+    clusters: ShapeClusters,
+    *,
+    bifurcation_ratio: float = 0.05,
+    n_control_points: int = 4,
+    mls_iterations: int = 3,
+    mls_tolerance: float = 0.01,
+    thickness_scale: float = 1.0,
+    emst_radius_scale: float = 3.0,
+    branch_reach_scale: float = 2.0,
+    mls_reach_scale: float = 3.0,
+) -> EdgeCurves:
+    """One cubic B-spline per bifurcation-free part of every Shape cluster.
+
+    **Thinning.** The points of a cluster's strokes are pooled and thinned by Lee's (2000)
+    moving-least-squares method extended to 3D, with thickness
+    ``H = thickness_scale × mean inkWidth`` of the cluster (the paper: the mean brush
+    width). The EMST of the pooled points is the MST of the KD-tree graph of pairs within
+    ``max(emst_radius_scale × H, 3 × median nearest-neighbour spacing)``, completed, when
+    that graph is disconnected, by the closest pairs between its components (this is the
+    exact EMST). The neighbourhood of a point p* is the points reached from it along EMST edges
+    without leaving the ball of radius ``mls_reach_scale × H`` around it (Lee: radius H;
+    see below), of which only those within H of p* get weight: weights ``2r³/H³ − 3r²/H² + 1`` (r < H);
+    a weighted PCA line, then weighted quadratics of the two transverse coordinates along
+    it; p* moves onto that curve (onto the line with fewer than 3 weighted neighbours).
+    Up to ``mls_iterations`` passes, stopping early once every move is below
+    ``mls_tolerance × H``; the neighbourhoods stay those of the original cloud.
+    The reach beyond H is our change: two over-sketched strokes less than H apart form a
+    ladder-like EMST (two paths joined by a few rungs several H apart), and with Lee's
+    reach H the points between rungs only see their own stroke and are not moved;
+    a reach of 3 H finds the next rung while still keeping out strands that the EMST
+    joins only far away.
+
+    **Y-junctions.** On the EMST of the thinned points, a vertex of degree >= 3 is a
+    bifurcation when at least 3 of its branches (the subtrees left by removing it) are
+    significant and T_min / T_max >= ``bifurcation_ratio`` over them, T being a branch's
+    total edge length with the edge to the vertex (the paper's test, evaluated on the whole
+    cluster tree). A branch is significant when some point of it is farther than
+    ``branch_reach_scale × H`` from every point of the rest of the tree. This is our
+    addition (``branch_reach_scale = 0`` gives the paper's test alone): clustering joins
+    strokes up to 1.5 widths apart, which thinning with H = one width does not always merge,
+    and the EMST of two such strands is two paths joined by one rung — by length alone a
+    "Y" that would cut the edge in three; the short spurs a thinned cloud has near a real
+    junction would likewise veto its split through T_min. The cluster is split at its
+    bifurcations in decreasing order of ratio, each significant branch with the junction
+    vertex attached becoming a sub-cluster (other branches join the significant branch
+    nearest to them), recursively. Branches below the ratio stay in the trunk.
+
+    **Ordering.** Each (sub-)cluster's points are ordered along the path between the two
+    ends of the diameter of its tree; a sub-cluster's junction vertices are forced to be
+    path ends, so the curves of a split cluster meet at the junction. Off-path points within
+    H of the path are inserted at their projection; farther ones (spurs) are dropped. The
+    order is reversed when it runs against the drawing direction of the cluster's strokes
+    (sum over the strokes of (last − first point) · (last − first ordered point) < 0).
+
+    **Fit.** A least-squares cubic B-spline (``scipy.interpolate.make_lsq_spline``) with
+    ``n_control_points`` control points, clamped knots with uniform interior knots on the
+    chord-length parameter normalised to [0, 1]. When there are too few points or distinct
+    parameters for it (or the system is singular), it falls back to fewer control points
+    (down to 4, a single cubic Bézier segment), and with fewer than 4 distinct points to the
+    straight line through the two ends (4 evenly spaced collinear control points).
+    A cluster thinned to a single point gives a degenerate curve (4 equal control points).
+
+    **Strokes and width.** Each curve gets the cluster's mean inkWidth. An unsplit cluster's
+    curve lists all its strokes; for a split cluster a stroke is listed with the sub-cluster
+    holding most of its (thinned) points (junction vertices not counted; ties: first
+    sub-cluster), and a sub-cluster that gets no stroke that way lists every stroke with a
+    point in it.
+
+    Curves are output cluster by cluster (cluster id ascending), sub-clusters depth first.
+
+    Parameters
+    ----------
+    strokes : PreprocessedStrokes
+        The Shape strokes.
+    clusters : ShapeClusters
+        The cluster of every stroke, in the same order.
+    bifurcation_ratio : float, default 0.05
+        T_min / T_max threshold for a Y-junction, in (0, 1) (the paper's 0.05).
+    n_control_points : int, default 4
+        Control points of each curve, >= 4 (the paper's 4).
+    mls_iterations : int, default 3
+        Maximum number of MLS passes (Lee: 2–5), >= 1.
+    mls_tolerance : float, default 0.01
+        Stop when every point moved less than this × H, > 0.
+    thickness_scale : float, default 1.0
+        H as a multiple of the cluster's mean inkWidth, > 0.
+    emst_radius_scale : float, default 3.0
+        Radius of the KD-tree graph for the EMST, × H, > 0 (affects speed, not the tree).
+    branch_reach_scale : float, default 2.0
+        A junction branch must get farther than this × H from the rest of the tree, >= 0
+        (above the 1.5-width clustering radius, so unmerged parallel strands are no branch).
+    mls_reach_scale : float, default 3.0
+        Radius, × H, of the ball the EMST traversal collecting neighbourhoods stays in, >= 1.
+
+    Returns
+    -------
+    EdgeCurves
+
+    Raises
+    ------
+    ValueError
+        A parameter out of range, or inputs that do not describe the same strokes.
+    """
+    _check_parameters(
+        bifurcation_ratio, n_control_points, mls_iterations, mls_tolerance,
+        thickness_scale, emst_radius_scale, branch_reach_scale, mls_reach_scale,
+    )
+    m = strokes.n_strokes
+    if clusters.n_strokes != m:
+        raise ValueError(f"expected clusters of the {m} strokes, got {clusters.n_strokes}")
+    if not np.array_equal(np.asarray(clusters.stroke_id), np.asarray(strokes.stroke_id)):
+        raise ValueError("expected clusters with the strokes' ids in the same order, got different ids")
+    points = np.asarray(strokes.points.values, dtype=np.float64)
+    if points.ndim != 2 or points.shape[1] != 3:
+        raise ValueError(f"expected points of shape (k, 3), got {points.shape}")
+    width = np.asarray(strokes.width, dtype=np.float64)
+    if not np.all(np.isfinite(width) & (width > 0)):
+        raise ValueError(f"expected positive finite widths, got {width[~(np.isfinite(width) & (width > 0))][:3]}")
+    offsets = np.asarray(strokes.points.offsets, dtype=np.int64)
+    counts = np.diff(offsets)
+    point_stroke = np.repeat(np.arange(m), counts)
+    label = np.asarray(clusters.cluster, dtype=np.int64)
+
+    # Pass 1: per-cluster EMST neighbourhoods, then one batched MLS over all points.
+    cluster_rows, thickness, centres, members = [], np.zeros(len(points)), [], []
+    for k in range(clusters.n_clusters):
+        rows = np.flatnonzero(label[point_stroke] == k)
+        cluster_rows.append(rows)
+        if rows.size == 0:
+            continue
+        h = thickness_scale * float(width[label == k].mean())
+        thickness[rows] = h
+        p = points[rows]
+        tree = emst(p, _graph_radius(p, emst_radius_scale * h))
+        a, q = tree_neighbourhoods(p, tree, mls_reach_scale * h)
+        centres.append(rows[a])
+        members.append(rows[q])
+    if centres:
+        thinned, _ = mls_thin(
+            points, np.where(thickness > 0, thickness, 1.0), np.concatenate(centres), np.concatenate(members),
+            iterations=mls_iterations, tolerance=mls_tolerance,
+        )
+    else:
+        thinned = points.copy()
+
+    # Pass 2: per cluster, split, order and fit.
+    out_cluster, out_knots, out_control, out_points, out_width, out_strokes = [], [], [], [], [], []
+    stroke_id = np.asarray(strokes.stroke_id, dtype=np.int64)
+    for k, rows in enumerate(cluster_rows):
+        if rows.size == 0:
+            continue
+        member_strokes = np.flatnonzero(label == k)
+        h = thickness_scale * float(width[member_strokes].mean())
+        p = thinned[rows]
+        tree = emst(p, _graph_radius(p, emst_radius_scale * h))
+        pieces = split_at_junctions(tree, p, ratio=bifurcation_ratio, min_reach=branch_reach_scale * h)
+        ids = _piece_strokes(pieces, point_stroke[rows], member_strokes)
+        drawn = (points[offsets[member_strokes + 1] - 1] - points[offsets[member_strokes]]).sum(axis=0)
+        for piece, piece_strokes in zip(pieces, ids):
+            ordered = order_piece(tree, piece, p, h)
+            chain = p[ordered]
+            if np.dot(drawn, chain[-1] - chain[0]) < 0:
+                chain = chain[::-1]
+            knots, control = _fit(chain, n_control_points)
+            out_cluster.append(k)
+            out_knots.append(knots)
+            out_control.append(control)
+            out_points.append(chain)
+            out_width.append(h / thickness_scale)
+            out_strokes.append(stroke_id[piece_strokes])
+    return EdgeCurves(
+        cluster=np.asarray(out_cluster, dtype=np.int64),
+        knots=Ragged.from_list(out_knots, dtype=np.float64),
+        control_points=Ragged.from_list(out_control, dtype=np.float64, width=(3,)),
+        points=Ragged.from_list(out_points, dtype=np.float64, width=(3,)),
+        width=np.asarray(out_width, dtype=np.float64),
+        strokes=Ragged.from_list(out_strokes, dtype=np.int64),
+    )
+
+
+def _check_parameters(ratio, n_control, iterations, tolerance, thickness, radius, min_branch, reach) -> None:
+    if not (np.isfinite(ratio) and 0 < ratio < 1):
+        raise ValueError(f"expected bifurcation_ratio in (0, 1), got {ratio}")
+    if isinstance(n_control, bool) or not isinstance(n_control, (int, np.integer)) or n_control < 4:
+        raise ValueError(f"expected integer n_control_points >= 4, got {n_control!r}")
+    if isinstance(iterations, bool) or not isinstance(iterations, (int, np.integer)) or iterations < 1:
+        raise ValueError(f"expected integer mls_iterations >= 1, got {iterations!r}")
+    for name, value in (("mls_tolerance", tolerance), ("thickness_scale", thickness), ("emst_radius_scale", radius)):
+        if not (np.isfinite(value) and value > 0):
+            raise ValueError(f"expected {name} > 0, got {value}")
+    if not (np.isfinite(min_branch) and min_branch >= 0):
+        raise ValueError(f"expected branch_reach_scale >= 0, got {min_branch}")
+    if not (np.isfinite(reach) and reach >= 1):
+        raise ValueError(f"expected mls_reach_scale >= 1, got {reach}")
+
+
+def _graph_radius(p: np.ndarray, radius: float) -> float:
+    """The EMST graph radius, raised to 3 × the median nearest-neighbour spacing when the
+    points are sparser than that (keeps the number of components, hence the cost, low)."""
+    if len(p) < 2:
+        return radius
+    d, _ = cKDTree(p).query(p, k=2)
+    return max(radius, 3.0 * float(np.median(d[:, 1])))
+
+
+def _piece_strokes(pieces, stroke_of_point: np.ndarray, member_strokes: np.ndarray) -> list[np.ndarray]:
+    """Stroke indices listed with each piece (see the docstring)."""
+    if len(pieces) == 1:
+        return [member_strokes]
+    votes = np.zeros((len(pieces), len(member_strokes)), np.int64)
+    column = np.searchsorted(member_strokes, stroke_of_point)
+    for i, piece in enumerate(pieces):
+        mine = np.setdiff1d(piece.vertices, np.asarray(piece.junctions, np.int64))
+        np.add.at(votes[i], column[mine], 1)
+    winner = np.argmax(votes, axis=0)
+    out = []
+    for i in range(len(pieces)):
+        chosen = member_strokes[(winner == i) & (votes[i] > 0)]
+        out.append(chosen if chosen.size else member_strokes[votes[i] > 0])
+    return out
+
+
+def _fit(chain: np.ndarray, n_control: int) -> tuple[np.ndarray, np.ndarray]:
+    """Clamped least-squares cubic B-spline through the ordered points (with fallbacks)."""
+    step = np.linalg.norm(np.diff(chain, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(step)])
+    if s[-1] <= 0:
+        return _clamped(4), np.repeat(chain[:1], 4, axis=0)
+    u = s / s[-1]
+    distinct = len(np.unique(u))
+    for n_c in range(min(n_control, distinct), _DEGREE, -1):
+        knots = _clamped(n_c)
+        try:
+            spline = make_lsq_spline(u, chain, knots, k=_DEGREE)
+        except (ValueError, np.linalg.LinAlgError):
+            continue
+        if np.all(np.isfinite(spline.c)):
+            return knots, np.asarray(spline.c, dtype=np.float64)
+    return _clamped(4), chain[0] + np.linspace(0.0, 1.0, 4)[:, None] * (chain[-1] - chain[0])
+
+
+def _clamped(n_control: int) -> np.ndarray:
+    interior = np.linspace(0.0, 1.0, n_control - _DEGREE + 1)[1:-1]
+    return np.concatenate([np.zeros(_DEGREE + 1), interior, np.ones(_DEGREE + 1)])

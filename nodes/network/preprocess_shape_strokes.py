@@ -1,0 +1,444 @@
+"""Pre-processing of the Shape strokes before clustering (paper: "Clustering Shape Strokes").
+
+The paper filters "redundant and noisy vertices as well as end hooks of each Shape stroke"
+with the method of Fiorentino et al. 2003, fits a cubic B-spline to each stroke, and samples
+"a fixed number of points inversely proportional to the curves' lengths". Fiorentino's filter
+is not published in detail; the choices below are ours (each also stated where it is made):
+
+* **Δt filter** — with timestamps, a vertex whose time is not later than every earlier vertex
+  of its stroke (Δt ≤ 0 against the running maximum) is dropped; the first vertex is kept.
+* **Redundancy filter** — about one vertex per ``min_step · inkWidth`` of arc length: a vertex
+  is kept when it is the first to enter a new arc-length bin of that size (the arc measured
+  along the Δt-filtered polyline from the stroke's start). This is a vectorised stand-in for
+  "drop a step shorter than min_step · inkWidth from the last kept vertex": slow drawing (many
+  sub-threshold steps) keeps its shape instead of losing whole runs, as a rule on single raw
+  steps would. Both endpoints are kept (the kept vertex before the last one goes when it lies
+  within a bin of the last), then exact repeats of the previous kept vertex are dropped.
+* **End hooks** — at each end, a vertex *c* with arc ≤ ``hook_length · L`` from that end
+  (L the filtered length) and chord ≥ :data:`_HOOK_MIN_CHORD` · inkWidth from the endpoint is a
+  corner candidate; its turning angle is the angle between the end chord (endpoint → c) and
+  the body chord (c → the vertex ``hook_length · L`` of arc further in). The candidate with the
+  largest angle is the hook's corner when that angle exceeds ``hook_angle``; the vertices
+  beyond it are trimmed, so the corner becomes the new endpoint.
+* **Smoothing** — no separate polyline smoothing: the spline's smoothing condition does it.
+  FITPACK's condition ``Σ (w_j |p_j − s(u_j)|)² ≤ s`` with ``s = m · (smoothing · inkWidth)²``
+  (m kept vertices, weights 1) bounds the RMS deviation of the curve from the vertices by
+  ``smoothing · inkWidth``; FITPACK returns the smoothest spline meeting it, so on clean input
+  the deviation reaches that bound. Both end vertices get the weight
+  :data:`_END_WEIGHT` · sqrt(m), which pins the curve's ends to them (within about a tenth of
+  the tolerance): free ends of a smoothing spline overshoot the stroke.
+* **Spline** — cubic, parameter u in [0, 1] by chord length. A stroke with 2 vertices becomes
+  a straight segment, one with 3 the quadratic Bézier interpolating them (chord-length
+  parameter of the middle vertex); both are degree-elevated to a single cubic Bézier span
+  (knots [0,0,0,0,1,1,1,1]), so every stored spline is ``BSpline(knots, coefficients, 3)``.
+* **Resampling** — we read the paper's "fixed number of points inversely proportional to the
+  curves' lengths" as a fixed *spacing* (inversely proportional to the count per unit length):
+  points every ``spacing · inkWidth`` of arc length, so the count grows with the length,
+  clipped to ``[min_points, max_points]``. A literal inverse proportion would make long strokes
+  sparser than the 1.5 · inkWidth matching radius of the similarity score, which breaks the
+  matching sequences. Points are uniform in the spline's arc length (not in u), both ends
+  included.
+
+Every step is vectorised over all Shape vertices of the sketch except the spline fit and its
+evaluation: FITPACK (``scipy.interpolate.splprep``) fits one curve per call and a
+``scipy.interpolate.BSpline`` evaluates one curve, so those run once per stroke. Written by hand
+(no library does it): the segmented Δt / arc-length filters, the end-hook test, the
+degree elevation of 2- and 3-vertex strokes and the arc-length resampling.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.interpolate import BSpline, splprep
+
+from nodes.classify.stroke_types import StrokeTypes
+from nodes.sketch.model import SHAPE, Sketch
+from nodes.tolerance import ZERO_LENGTH
+from s2s_graph.artifacts import Ragged
+
+from .preprocessed_strokes import PreprocessedStrokes
+
+#: A hook corner lies at least this multiple of the inkWidth (chord) from its endpoint: shorter
+#: end pieces are invisible under the ink and would let vertex jitter at a slow start pass for
+#: a hook. Our choice.
+_HOOK_MIN_CHORD = 0.5
+#: Arc-length evaluations of a fitted spline per knot span (the length integral is the length
+#: of this polyline; relative error ~1e-5 for a span turning by 90°). A precision setting.
+_ARC_SAMPLES_PER_SPAN = 32
+#: ... and at least this many per resampled point (u(arc) is interpolated linearly between them;
+#: 4 left 0.3 % unevenness in the spacing, 8 leaves < 0.1 %).
+_ARC_SAMPLES_PER_POINT = 8
+#: Weight of both end vertices in the spline fit, times sqrt(m) (m vertices): their deviation is
+#: then at most about tolerance / _END_WEIGHT. Free ends of a smoothing spline overshoot the
+#: stroke (a semicircle came out 3 % too long); pinned ones do not (0.1 %). Our choice.
+_END_WEIGHT = 10.0
+#: FITPACK ier codes at or above this are errors (below: a usable spline, perhaps with a warning).
+_FITPACK_ERROR = 10
+
+
+def preprocess_shape_strokes(
+    sketch: Sketch,
+    types: StrokeTypes,
+    *,
+    min_step: float = 0.1,
+    hook_length: float = 0.1,
+    hook_angle: float = np.pi / 2,
+    smoothing: float = 0.1,
+    spacing: float = 0.5,
+    min_points: int = 10,
+    max_points: int = 1000,
+) -> PreprocessedStrokes:
+    """Filter, spline-fit and resample every stroke classified Shape.
+
+    Parameters
+    ----------
+    sketch : Sketch
+        The strokes; ``positions`` (V, 3) metres, ``ink_width`` (n,) metres, optional
+        ``timestamps`` (V,) seconds and ``canvas_id`` (n,).
+    types : StrokeTypes
+        Predicted types of the same strokes, in the same order (``predicted == 1`` is Shape).
+    min_step : float
+        Redundancy filter: about one vertex is kept per ``min_step · inkWidth`` of arc length
+        (0 keeps every vertex but exact repeats). Our choice: 0.1 (2 mm at 2 cm ink), well
+        under the resampling spacing.
+    hook_length : float
+        Longest end hook, as a fraction of the stroke's filtered length, in [0, 0.5) (0 trims
+        nothing). 0.1 after the notes on Fiorentino et al. 2003.
+    hook_angle : float, radians
+        A hook turns by more than this from the stroke's body, in (0, π]. π / 2 after the notes
+        on Fiorentino et al. 2003 (a plain corner of an L-shaped stroke is not trimmed).
+    smoothing : float
+        Allowed RMS deviation of the spline from the filtered vertices, as a multiple of the
+        inkWidth (FITPACK ``s = m · (smoothing · inkWidth)²``; 0 interpolates); the ends stay
+        on the end vertices. Our choice: 0.1, about the simulator's 1 mm-per-axis jitter at
+        2 cm ink and far below the visible ink; on clean input the curve deviates by about
+        this much (a 0.3 m semicircle: ≤ 0.14 · inkWidth).
+    spacing : float
+        Resampling step along the spline as a multiple of the inkWidth. Our choice: 0.5, so
+        consecutive points lie well within the 1.5 · inkWidth matching radius of the paper's
+        similarity score.
+    min_points, max_points : int
+        Bounds of the number of points per stroke (2 <= min_points <= max_points). Our
+        choice: 10 (enough for a tangent average on a short stroke) and 1000 (caps the
+        pairwise-matching cost; a 10 m stroke at 2 cm ink is sampled every 1 cm).
+
+    Returns
+    -------
+    PreprocessedStrokes
+        One row per kept Shape stroke in the sketch's stroke order: points (k_i, 3) metres,
+        unit tangents (k_i, 3), arc length (metres) of the fitted curve, knots and control
+        points of its cubic B-spline, inkWidth and canvas id (−1 without canvases). Shape
+        strokes with fewer than 2 distinct vertices after filtering are listed in ``dropped``.
+
+    Raises
+    ------
+    ValueError
+        For invalid parameters, arrays of the wrong shape, non-finite positions or
+        timestamps, a non-positive inkWidth, or types whose stroke ids differ from the
+        sketch's.
+    """
+    _check_parameters(min_step, hook_length, hook_angle, smoothing, spacing, min_points, max_points)
+    offsets, positions, width, times = _check_inputs(sketch, types)
+    stroke_ids = np.asarray(sketch.stroke_id, dtype=np.int64)
+    canvas = None if sketch.canvas_id is None else np.asarray(sketch.canvas_id, dtype=np.int64)
+
+    shape = np.flatnonzero(np.asarray(types.predicted) == SHAPE)
+    starts, counts = offsets[shape], np.diff(offsets)[shape]
+    # Gather the Shape strokes' vertices (copies: the inputs are never modified).
+    rows = np.repeat(starts - np.cumsum(np.concatenate([[0], counts[:-1]])), counts) + np.arange(counts.sum())
+    p = positions[rows]
+    t = None if times is None else times[rows]
+    owner = np.repeat(np.arange(len(shape)), counts)  # rank (among Shape strokes) of each vertex
+
+    keep = _time_filter(t, owner, counts) if t is not None else np.ones(len(p), bool)
+    p, owner = p[keep], owner[keep]
+    keep = _redundancy_filter(p, owner, min_step * width[shape])
+    p, owner = p[keep], owner[keep]
+    if hook_length > 0 and len(p):
+        keep = _trim_hooks(p, owner, len(shape), width[shape], hook_length, hook_angle)
+        p, owner = p[keep], owner[keep]
+
+    bounds = np.searchsorted(owner, np.arange(len(shape) + 1))
+    kept, dropped = [], []
+    points, tangents, knots, coefficients, lengths = [], [], [], [], []
+    for r, i in enumerate(shape):
+        vertices = p[bounds[r] : bounds[r + 1]]
+        if len(vertices) < 2:
+            dropped.append(f"stroke {int(stroke_ids[i])}: fewer than 2 distinct vertices after filtering "
+                           f"({int(counts[r])} recorded, {len(vertices)} left)")
+            continue
+        fit = _fit_spline(vertices, smoothing * width[i])
+        if isinstance(fit, str):
+            dropped.append(f"stroke {int(stroke_ids[i])}: {fit}")
+            continue
+        knot, coefficient = fit
+        sampled = _resample(knot, coefficient, width[i] * spacing, min_points, max_points)
+        if sampled is None:
+            dropped.append(f"stroke {int(stroke_ids[i])}: fitted curve of zero length")
+            continue
+        kept.append(i)
+        points.append(sampled[0])
+        tangents.append(sampled[1])
+        lengths.append(sampled[2])
+        knots.append(knot)
+        coefficients.append(coefficient)
+
+    kept = np.asarray(kept, dtype=np.int64)
+    return PreprocessedStrokes(
+        stroke_id=stroke_ids[kept].copy(),
+        stroke_index=kept,
+        width=width[kept].copy(),
+        length=np.asarray(lengths, dtype=np.float64),
+        points=_ragged(points, (3,)),
+        tangents=_ragged(tangents, (3,)),
+        knots=_ragged(knots, ()),
+        coefficients=_ragged(coefficients, (3,)),
+        canvas_id=canvas[kept].copy() if canvas is not None else np.full(len(kept), -1, dtype=np.int64),
+        dropped=tuple(dropped),
+    )
+
+
+def _ragged(rows: list[np.ndarray], width: tuple[int, ...]) -> Ragged:
+    """Float64 :class:`~s2s_graph.artifacts.Ragged` of *rows* (an empty list allowed)."""
+    return Ragged.from_list(rows, dtype=np.float64, width=width)
+
+
+# --------------------------------------------------------------------------- filters
+
+
+def _time_filter(t: np.ndarray, owner: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """(V,) bool: vertices later than every earlier vertex of their stroke (first kept).
+
+    The running maximum is per stroke: each stroke's times are shifted above all earlier
+    strokes' before one global ``np.maximum.accumulate`` (numpy has no segmented scan).
+    """
+    if len(t) == 0:
+        return np.zeros(0, bool)
+    n = len(counts)
+    lo = np.full(n, np.inf)
+    hi = np.full(n, -np.inf)
+    np.minimum.at(lo, owner, t)
+    np.maximum.at(hi, owner, t)
+    span = np.where(counts > 0, hi - lo, 0.0)
+    base = np.concatenate([[0.0], np.cumsum(span + 1.0)[:-1]])
+    shifted = t - lo[owner] + base[owner]
+    before = np.concatenate([[-np.inf], np.maximum.accumulate(shifted)[:-1]])
+    first = np.concatenate([[True], owner[1:] != owner[:-1]])
+    return first | (shifted > before)
+
+
+def _redundancy_filter(p: np.ndarray, owner: np.ndarray, step: np.ndarray) -> np.ndarray:
+    """(V,) bool: about one vertex per *step* (n,) metres of arc, endpoints kept, repeats out."""
+    keep = np.ones(len(p), bool)
+    if len(p) == 0:
+        return keep
+    first = np.concatenate([[True], owner[1:] != owner[:-1]])
+    last = np.concatenate([owner[1:] != owner[:-1], [True]])
+    d = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    d = np.concatenate([[0.0], np.where(first[1:], 0.0, d)])
+    arc = _segmented_cumsum(d, first)
+    h = step[owner]
+    positive = h > 0
+    bins = np.where(positive, np.floor(np.divide(arc, h, out=np.zeros_like(arc), where=positive)), arc)
+    keep = first | last | np.concatenate([[True], bins[1:] > bins[:-1]])
+    # The kept vertex before a stroke's last one goes when it lies within one step of the last.
+    idx = np.flatnonzero(keep)
+    prev = idx[:-1][last[idx[1:]]]  # kept vertex just before each last vertex
+    ends = idx[1:][last[idx[1:]]]
+    close = (~first[prev]) & (owner[prev] == owner[ends]) & (arc[ends] - arc[prev] < h[ends])
+    keep[prev[close]] = False
+    # Exact repeats of the previous kept vertex (a loop back onto it) would give a zero
+    # chord-length parameter step, which FITPACK rejects.
+    idx = np.flatnonzero(keep)
+    q = p[idx]
+    gap = np.linalg.norm(np.diff(q, axis=0), axis=1)
+    repeat = np.concatenate([[False], (gap <= ZERO_LENGTH) & (owner[idx[1:]] == owner[idx[:-1]])])
+    keep[idx[repeat]] = False
+    return keep
+
+
+def _trim_hooks(p: np.ndarray, owner: np.ndarray, n: int, width: np.ndarray, hook_length: float,
+                hook_angle: float) -> np.ndarray:
+    """(V,) bool: vertices left after trimming an end hook at either end of each stroke."""
+    first = np.concatenate([[True], owner[1:] != owner[:-1]])
+    bounds = np.searchsorted(owner, np.arange(n + 1))
+    present = bounds[1:] > bounds[:-1]
+    f = np.where(present, bounds[:-1], 0)
+    l_ = np.where(present, bounds[1:] - 1, 0)
+    d = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    d = np.concatenate([[0.0], np.where(first[1:], 0.0, d)])
+    arc = _segmented_cumsum(d, first)
+    total = np.zeros(n)
+    total[present] = arc[l_[present]]
+    # Global non-decreasing arc (strokes one after the other) for one searchsorted over all.
+    base = np.concatenate([[0.0], np.cumsum(total)[:-1]])
+    glob = arc + base[owner]
+    window = hook_length * total[owner]
+    j = np.arange(len(p))
+    lo_cut = f.copy()
+    hi_cut = l_.copy()
+    for side in (0, 1):
+        if side == 0:  # start: corner j, hook = p[f] -> p[j], body = p[j] -> p[b]
+            end = f[owner]
+            cand = (j > end) & (arc <= window) & (j < l_[owner])
+            b = np.minimum(np.searchsorted(glob, glob + window, side="left"), l_[owner])
+            hook, body = p - p[end], p[b] - p
+        else:  # end: body = p[b] -> p[j], hook = p[j] -> p[l]
+            end = l_[owner]
+            cand = (j < end) & (total[owner] - arc <= window) & (j > f[owner])
+            b = np.maximum(np.searchsorted(glob, glob - window, side="right") - 1, f[owner])
+            hook, body = p[end] - p, p - p[b]
+        hook_norm = np.linalg.norm(hook, axis=1)
+        body_norm = np.linalg.norm(body, axis=1)
+        cand &= (hook_norm >= _HOOK_MIN_CHORD * width[owner]) & (body_norm > ZERO_LENGTH) & (b != j)
+        c = np.flatnonzero(cand)
+        if c.size == 0:
+            continue
+        cos = np.einsum("ij,ij->i", hook[c], body[c]) / (hook_norm[c] * body_norm[c])
+        angle = np.arccos(np.clip(cos, -1.0, 1.0))
+        # Largest angle per stroke (ties: the vertex nearest the end).
+        order = np.lexsort((c if side == 0 else -c, -angle, owner[c]))
+        best = order[np.concatenate([[True], owner[c][order][1:] != owner[c][order][:-1]])]
+        hooked = best[angle[best] > hook_angle]
+        strokes = owner[c[hooked]]
+        if side == 0:
+            lo_cut[strokes] = c[hooked]
+        else:
+            hi_cut[strokes] = c[hooked]
+    return (j >= lo_cut[owner]) & (j <= hi_cut[owner])
+
+
+def _segmented_cumsum(d: np.ndarray, first: np.ndarray) -> np.ndarray:
+    """Cumulative sum of *d* restarting at 0 at every *first* element (d is 0 there)."""
+    total = np.cumsum(d)
+    start = np.maximum.accumulate(np.where(first, np.arange(len(d)), 0))
+    return total - total[start]
+
+
+# --------------------------------------------------------------------------- spline
+
+
+def _fit_spline(vertices: np.ndarray, tolerance: float) -> tuple[np.ndarray, np.ndarray] | str:
+    """(knots (n,), control points (n − 4, 3)) of a cubic B-spline, u in [0, 1] by chord length.
+
+    Returns a reason string when FITPACK fails.
+    """
+    chord = np.linalg.norm(np.diff(vertices, axis=0), axis=1)
+    u = np.concatenate([[0.0], np.cumsum(chord)])
+    u /= u[-1]
+    m = len(vertices)
+    bezier = np.array([0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0])
+    if m == 2:  # straight segment as a cubic Bézier with collinear control points
+        a, b = vertices
+        return bezier, np.array([a, (2 * a + b) / 3, (a + 2 * b) / 3, b])
+    if m == 3:  # quadratic Bézier through the 3 vertices at u = (0, u1, 1), then degree-elevated
+        a, mid, b = vertices
+        s = u[1]
+        control = (mid - (1 - s) ** 2 * a - s**2 * b) / (2 * s * (1 - s))
+        return bezier, np.array([a, (a + 2 * control) / 3, (2 * control + b) / 3, b])
+    weight = np.ones(m)
+    weight[[0, -1]] = _END_WEIGHT * np.sqrt(m)
+    (tck, _), _, ier, message = splprep(vertices.T, w=weight, u=u, k=3, s=m * tolerance**2, full_output=1,
+                                        quiet=1)
+    if ier >= _FITPACK_ERROR:
+        return f"spline fit failed (FITPACK ier={ier}: {message})"
+    knots = np.asarray(tck[0], dtype=np.float64)
+    control = np.column_stack([np.asarray(c, dtype=np.float64)[: len(knots) - 4] for c in tck[1]])
+    return knots, control
+
+
+def _resample(knots: np.ndarray, control: np.ndarray, spacing: float, min_points: int,
+              max_points: int) -> tuple[np.ndarray, np.ndarray, float] | None:
+    """(points (k, 3), unit tangents (k, 3), arc length) evenly spaced in arc length; None if L = 0."""
+    spline = BSpline(knots, control, 3)  # evaluates all three coordinates in one call
+    spans = len(np.unique(knots)) - 1
+    # The control polygon is at least as long as the curve: an upper bound of the sample count.
+    polygon = float(np.linalg.norm(np.diff(control, axis=0), axis=1).sum())
+    most = min(np.ceil(polygon / spacing) + 1, max_points)
+    u = np.linspace(0.0, 1.0, int(max(_ARC_SAMPLES_PER_SPAN * max(spans, 1), _ARC_SAMPLES_PER_POINT * most)) + 1)
+    dense = spline(u)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
+    length = float(arc[-1])
+    if length <= ZERO_LENGTH:
+        return None
+    # (1 − 1e-9): a length of exactly n spacings gives n + 1 points despite rounding.
+    k = int(np.clip(np.ceil(length / spacing * (1 - 1e-9)) + 1, min_points, max_points))
+    at = np.interp(np.linspace(0.0, length, k), arc, u)
+    at[0], at[-1] = 0.0, 1.0
+    points = spline(at)
+    derivative = spline(at, nu=1)
+    norm = np.linalg.norm(derivative, axis=1)
+    flat = norm <= ZERO_LENGTH
+    if flat.any():  # a cusp (zero derivative): the direction of the neighbouring samples
+        derivative[flat] = np.gradient(points, axis=0)[flat]
+        norm[flat] = np.linalg.norm(derivative[flat], axis=1)
+    return points, derivative / np.maximum(norm, ZERO_LENGTH)[:, None], length
+
+
+# --------------------------------------------------------------------------- validation
+
+
+def _real(value: object) -> bool:
+    """Whether *value* is a finite real number (bools excluded)."""
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool) \
+        and bool(np.isfinite(value))
+
+
+def _integer(value: object) -> bool:
+    return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+
+
+def _check_parameters(min_step: float, hook_length: float, hook_angle: float, smoothing: float,
+                      spacing: float, min_points: int, max_points: int) -> None:
+    if not (_real(min_step) and min_step >= 0):
+        raise ValueError(f"expected min_step >= 0, got {min_step!r}")
+    if not (_real(hook_length) and 0 <= hook_length < 0.5):
+        raise ValueError(f"expected hook_length in [0, 0.5), got {hook_length!r}")
+    if not (_real(hook_angle) and 0 < hook_angle <= np.pi):
+        raise ValueError(f"expected hook_angle in (0, pi] radians, got {hook_angle!r}")
+    if not (_real(smoothing) and smoothing >= 0):
+        raise ValueError(f"expected smoothing >= 0, got {smoothing!r}")
+    if not (_real(spacing) and spacing > 0):
+        raise ValueError(f"expected spacing > 0, got {spacing!r}")
+    if not (_integer(min_points) and min_points >= 2):
+        raise ValueError(f"expected min_points an integer >= 2, got {min_points!r}")
+    if not (_integer(max_points) and max_points >= min_points):
+        raise ValueError(f"expected max_points an integer >= min_points ({min_points}), got {max_points!r}")
+
+
+def _check_inputs(sketch: Sketch, types: StrokeTypes
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
+    """Validated (offsets, positions, ink_width, timestamps or None) of *sketch*."""
+    name = f"sketch {sketch.sketch_id!r}"
+    offsets = np.asarray(sketch.offsets)
+    positions = np.asarray(sketch.positions, dtype=np.float64)
+    if positions.ndim != 2 or positions.shape[1] != 3:
+        raise ValueError(f"{name}: expected positions of shape (V, 3), got {positions.shape}")
+    v = len(positions)
+    if offsets.ndim != 1 or offsets.size == 0 or offsets.dtype.kind not in "iu":
+        raise ValueError(f"{name}: expected integer offsets of shape (n + 1,), got {offsets.dtype}{offsets.shape}")
+    offsets = offsets.astype(np.int64)
+    if offsets[0] != 0 or offsets[-1] != v or np.any(np.diff(offsets) < 0):
+        raise ValueError(f"{name}: expected non-decreasing offsets from 0 to {v}, "
+                         f"got {offsets[:3].tolist()}…{offsets[-1:].tolist()}")
+    if not np.all(np.isfinite(positions)):
+        raise ValueError(f"{name}: expected finite positions, got {int(np.sum(~np.isfinite(positions)))} "
+                         "non-finite values")
+    n = len(offsets) - 1
+    for field, shape in (("stroke_id", (n,)), ("ink_width", (n,)), ("timestamps", (v,)), ("canvas_id", (n,))):
+        value = getattr(sketch, field)
+        if (value is not None or field in ("stroke_id", "ink_width")) and np.shape(value) != shape:
+            raise ValueError(f"{name}: expected {field} of shape {shape}, got {np.shape(value)}")
+    width = np.asarray(sketch.ink_width, dtype=np.float64)
+    if not np.all(np.isfinite(width) & (width > 0)):
+        raise ValueError(f"{name}: expected positive finite ink_width, got min {width.min()}")
+    times = None if sketch.timestamps is None else np.asarray(sketch.timestamps, dtype=np.float64)
+    if times is not None and not np.all(np.isfinite(times)):
+        raise ValueError(f"{name}: expected finite timestamps, got {int(np.sum(~np.isfinite(times)))} non-finite")
+    ids = np.asarray(sketch.stroke_id)
+    type_ids = np.asarray(types.stroke_id)
+    if type_ids.shape != ids.shape or not np.array_equal(type_ids, ids):
+        raise ValueError(f"{name}: expected stroke types for its {n} stroke ids {ids[:5].tolist()}…, "
+                         f"got {type_ids.size} ids {type_ids[:5].tolist()}…")
+    if np.shape(types.predicted) != (n,):
+        raise ValueError(f"{name}: expected predicted types of shape ({n},), got {np.shape(types.predicted)}")
+    return offsets, positions, width, times

@@ -1,0 +1,300 @@
+"""Tests of Shape stroke clustering on hand-made polylines."""
+from __future__ import annotations
+
+
+import numpy as np
+import pytest
+
+from nodes.network.cluster_shape_strokes import cluster_shape_strokes
+from nodes.network.preprocessed_strokes import PreprocessedStrokes
+from nodes.network.shape_clusters import ShapeClusters
+from s2s_graph.artifacts import Ragged
+
+W = 0.005  # inkWidth, metres
+
+
+def _resample(polyline: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+    polyline = np.asarray(polyline, dtype=np.float64)
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(polyline, axis=0), axis=1))])
+    n = max(int(np.ceil(s[-1] / spacing)) + 1, 2)
+    u = np.linspace(0.0, s[-1], n)
+    points = np.stack([np.interp(u, s, polyline[:, c]) for c in range(3)], axis=1)
+    tangents = np.gradient(points, axis=0)
+    return points, tangents / np.linalg.norm(tangents, axis=1, keepdims=True)
+
+
+def _strokes(polylines: list[np.ndarray], *, width: float = W, spacing: float | None = None) -> PreprocessedStrokes:
+    """PreprocessedStrokes from polylines resampled at ~width/2, with placeholder splines."""
+    sampled = [_resample(p, spacing or width / 2) for p in polylines]
+    points = [p for p, _ in sampled]
+    m = len(polylines)
+    knots = [np.array([0, 0, 0, 0, 1, 1, 1, 1], float) for _ in range(m)]
+    coefficients = [p[np.linspace(0, len(p) - 1, 4).round().astype(int)] for p in points]
+    return PreprocessedStrokes(
+        stroke_id=np.arange(100, 100 + m, dtype=np.int64),
+        stroke_index=np.arange(m, dtype=np.int64),
+        width=np.full(m, width),
+        length=np.array([np.linalg.norm(np.diff(p, axis=0), axis=1).sum() for p in points]),
+        points=Ragged.from_list(points, dtype=np.float64, width=(3,)),
+        tangents=Ragged.from_list([t for _, t in sampled], dtype=np.float64, width=(3,)),
+        knots=Ragged.from_list(knots, dtype=np.float64),
+        coefficients=Ragged.from_list(coefficients, dtype=np.float64, width=(3,)),
+        canvas_id=np.full(m, -1, np.int64),
+    )
+
+
+def _segment(a, b) -> np.ndarray:
+    return np.array([a, b], dtype=np.float64)
+
+
+def _score(result: ShapeClusters, i: int, j: int) -> float:
+    hit = np.flatnonzero((result.pairs[:, 0] == min(i, j)) & (result.pairs[:, 1] == max(i, j)))
+    return float(result.scores[hit[0]]) if hit.size else 0.0
+
+
+def test_over_sketched_strokes_one_reversed_form_one_cluster():
+    strokes = _strokes([
+        _segment([0, 0, 0], [0.2, 0, 0]),
+        _segment([0.2, 0.3 * W, 0], [0.0, 0.3 * W, 0]),  # reversed, offset 0.3 width
+    ])
+    result = cluster_shape_strokes(strokes)
+    assert result.n_clusters == 1
+    assert result.cluster.tolist() == [0, 0]
+    assert _score(result, 0, 1) > 0.99
+    assert result.stroke_id.tolist() == [100, 101]
+
+
+def test_parallel_edges_five_widths_apart_are_two_clusters():
+    strokes = _strokes([_segment([0, 0, 0], [0.2, 0, 0]), _segment([0, 5 * W, 0], [0.2, 5 * W, 0])])
+    result = cluster_shape_strokes(strokes)
+    assert result.cluster.tolist() == [0, 1]
+    assert result.pairs.shape == (0, 2)
+
+
+def test_l_corner_is_two_clusters_with_low_score():
+    strokes = _strokes([_segment([0, 0, 0], [0.2, 0, 0]), _segment([0.2, 0, 0], [0.2, 0.2, 0])])
+    result = cluster_shape_strokes(strokes)
+    assert result.n_clusters == 2
+    assert _score(result, 0, 1) < 0.3
+    assert result.n_candidates == 1
+
+
+def test_three_and_two_strokes_on_two_edges():
+    rng = np.random.default_rng(0)
+    polylines = []
+    for k in range(3):  # edge along x, small offsets, partial overlaps
+        off = rng.uniform(-0.4, 0.4) * W
+        polylines.append(_segment([0.01 * k, off, 0], [0.2 - 0.01 * k, off, 0.2 * off]))
+    for k in range(2):  # edge along z starting 10 cm away
+        off = rng.uniform(-0.4, 0.4) * W
+        polylines.append(_segment([0.3, 0.1 + off, 0.0], [0.3, 0.1, 0.2 + 0.01 * k]))
+    order = [3, 0, 4, 1, 2]  # interleave the edges in stroke order
+    result = cluster_shape_strokes(_strokes([polylines[k] for k in order]))
+    assert result.n_clusters == 2
+    assert result.cluster.tolist() == [0, 1, 0, 1, 1]
+
+
+def test_curved_edge_over_sketched_is_one_cluster():
+    t = np.linspace(0, np.pi / 2, 50)
+    arc = np.stack([0.2 * np.cos(t), 0.2 * np.sin(t), np.zeros_like(t)], axis=1)
+    result = cluster_shape_strokes(_strokes([arc, arc[::-1] * (1 + 0.3 * W / 0.2)]))
+    assert result.n_clusters == 1
+    assert _score(result, 0, 1) > 0.95
+
+
+def test_single_stroke_and_no_stroke():
+    single = cluster_shape_strokes(_strokes([_segment([0, 0, 0], [0.1, 0, 0])]))
+    assert single.cluster.tolist() == [0]
+    assert single.n_clusters == 1
+    assert single.n_candidates == 0
+    assert single.eps_source == "fallback"
+    empty = cluster_shape_strokes(_strokes([]))
+    assert empty.n_clusters == 0 and empty.cluster.shape == (0,)
+
+
+def test_far_apart_strokes_are_never_examined():
+    polylines = [
+        _segment([0, 0, 0], [0.1, 0, 0]),
+        _segment([0, 0.3 * W, 0], [0.1, 0.3 * W, 0]),
+        _segment([1, 1, 1], [1.1, 1, 1]),  # far from the others
+        _segment([0.1 + 2 * W, 0, 0], [0.2, 0, 0]),  # boxes 2 widths apart: gap > 1.5 widths
+    ]
+    result = cluster_shape_strokes(_strokes(polylines))
+    assert result.n_candidates == 1
+    assert result.pairs.tolist() == [[0, 1]]
+    assert result.cluster.tolist() == [0, 0, 1, 2]
+    # within the radius (1.2 widths gap) the pair is examined and continuing strokes join
+    polylines[3] = _segment([0.1 + 1.2 * W, 0, 0], [0.2, 0, 0])
+    result = cluster_shape_strokes(_strokes(polylines))
+    assert result.n_candidates == 3
+    assert {tuple(p) for p in result.pairs.tolist()} <= {(0, 1), (0, 3), (1, 3)}
+
+
+def test_deterministic_and_inputs_unchanged():
+    rng = np.random.default_rng(1)
+    polylines = [_segment(a, a + rng.normal(size=3) * 0.1) for a in rng.uniform(0, 0.3, size=(30, 3))]
+    polylines += [p + [0, 0.3 * W, 0] for p in polylines[:10]]
+    strokes = _strokes(polylines)
+    before = strokes.points.values.copy()
+    first, second = cluster_shape_strokes(strokes), cluster_shape_strokes(strokes)
+    for name in ("cluster", "pairs", "scores", "stroke_id"):
+        np.testing.assert_array_equal(getattr(first, name), getattr(second, name))
+    assert (first.eps, first.eps_source, first.n_clusters) == (second.eps, second.eps_source, second.n_clusters)
+    np.testing.assert_array_equal(strokes.points.values, before)
+    # labels numbered by first stroke
+    _, first_index = np.unique(first.cluster, return_index=True)
+    assert np.all(np.diff(first_index) > 0)
+    assert np.all(first.pairs[:, 0] < first.pairs[:, 1])
+
+
+def _knee_sketch() -> PreprocessedStrokes:
+    """Eight edges each over-sketched twice, plus four strokes crossing edges at ~50°."""
+    polylines = []
+    for k in range(8):
+        y = 0.05 * k
+        polylines.append(_segment([0, y, 0], [0.2, y, 0]))
+        tilt = 0.2 * W * (k + 1) / 8  # over-sketches slightly out of line: scores just below 1
+        polylines.append(_segment([0.2, y + 0.3 * W + tilt, 0], [0.01, y + 0.3 * W - tilt, 0]))
+    for k in range(4):
+        y = 0.05 * (2 * k)
+        c = np.array([0.1, y, 0])
+        d = np.array([np.cos(np.radians(50)), np.sin(np.radians(50)), 0]) * 0.01
+        polylines.append(np.array([c - d, c + d]))
+    return _strokes(polylines)
+
+
+def test_eps_from_the_knee_separates_the_crossing_strokes():
+    result = cluster_shape_strokes(_knee_sketch())
+    assert result.eps_source == "knee"
+    assert 1e-6 < result.eps < 0.05
+    assert result.n_clusters == 8 + 4
+    assert [len(result.members(k)) for k in range(result.n_clusters)].count(2) == 8
+    # the given eps overrides the knee; a large one merges the crossing strokes too
+    given = cluster_shape_strokes(_knee_sketch(), eps=0.6)
+    assert (given.eps, given.eps_source) == (0.6, "given")
+    assert given.n_clusters == 8
+
+
+def test_eps_fallback_for_short_or_flat_curves():
+    # two strokes: curve of 2 points
+    two = cluster_shape_strokes(
+        _strokes([_segment([0, 0, 0], [0.2, 0, 0]), _segment([0, 0.3 * W, 0], [0.2, 0.3 * W, 0])]), eps_fallback=0.07
+    )
+    assert (two.eps, two.eps_source) == (0.07, "fallback")
+    # many alike over-sketched pairs: flat curve, no outlier to cut off
+    flat = cluster_shape_strokes(_strokes([
+        _segment([0, y + dy, 0], [0.2, y + dy, 0]) for y in (0, 0.05, 0.1) for dy in (0, 0.3 * W)
+    ]))
+    assert flat.eps_source == "fallback"
+    assert flat.n_clusters == 3
+    # a curve that bends but rises less than knee_min_span: no knee either
+    assert cluster_shape_strokes(_knee_sketch(), knee_min_span=2.0).eps_source == "fallback"
+
+
+def test_min_sequence_ignores_short_grazes():
+    # strokes crossing at a shallow angle share only a short run of points
+    a = _segment([0, 0, 0], [0.2, 0, 0])
+    angle = np.radians(10)
+    half = 0.1 * np.array([np.cos(angle), np.sin(angle), 0.0])
+    b = _segment([0.1, 0, 0] - half, [0.1, 0, 0] + half)
+    strokes = _strokes([a, b])
+    scored = cluster_shape_strokes(strokes, min_sequence=2)
+    assert _score(scored, 0, 1) > 0.9
+    ignored = cluster_shape_strokes(strokes, min_sequence=50)
+    assert ignored.pairs.shape == (0, 2) and ignored.n_candidates == 1
+    assert ignored.n_clusters == 2
+
+
+def test_min_samples_two_makes_isolated_strokes_singletons():
+    strokes = _strokes([_segment([0, 0, 0], [0.2, 0, 0]), _segment([0, 5 * W, 0], [0.2, 5 * W, 0])])
+    result = cluster_shape_strokes(strokes, min_samples=2, eps=0.5)
+    assert result.cluster.tolist() == [0, 1]
+
+
+def test_230_strokes_one_cluster_per_edge_roughly():
+    rng = np.random.default_rng(2)
+    polylines = []
+    for _ in range(77):  # ~77 edges drawn about three times each, ~60 points per stroke
+        a = rng.uniform(0, 2.0, size=3)
+        d = rng.normal(size=3)
+        d *= 60 * W / 2 / np.linalg.norm(d)
+        for _ in range(3):
+            off = rng.normal(size=3) * 0.2 * W
+            polylines.append(_segment(a + off, a + d + off))
+    strokes = _strokes(polylines[:230])
+    result = cluster_shape_strokes(strokes)  # its speed is measured by `s2s bench network`, not here
+    assert result.n_strokes == 230
+    assert 60 <= result.n_clusters <= 90
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"radius_scale": 0.0}, "radius_scale > 0"),
+        ({"radius_scale": -1.0}, "radius_scale > 0"),
+        ({"radius_scale": float("nan")}, "radius_scale > 0"),
+        ({"min_samples": 0}, "min_samples >= 1"),
+        ({"min_samples": 1.5}, "min_samples >= 1"),
+        ({"eps": 0.0}, "eps > 0"),
+        ({"eps": -0.2}, "eps > 0"),
+        ({"eps_fallback": 0.0}, "eps_fallback > 0"),
+        ({"min_sequence": 0}, "min_sequence >= 1"),
+        ({"knee_min_span": -0.1}, "knee_min_span >= 0"),
+    ],
+)
+def test_invalid_parameters(kwargs, match):
+    strokes = _strokes([_segment([0, 0, 0], [0.1, 0, 0])])
+    with pytest.raises(ValueError, match=match):
+        cluster_shape_strokes(strokes, **kwargs)
+
+
+def test_invalid_widths():
+    strokes = _strokes([_segment([0, 0, 0], [0.1, 0, 0])], width=W)
+    bad = PreprocessedStrokes(
+        stroke_id=strokes.stroke_id, stroke_index=strokes.stroke_index, width=np.array([0.0]),
+        length=strokes.length, points=strokes.points, tangents=strokes.tangents, knots=strokes.knots,
+        coefficients=strokes.coefficients, canvas_id=strokes.canvas_id,
+    )
+    with pytest.raises(ValueError, match="expected positive finite widths"):
+        cluster_shape_strokes(bad)
+
+
+def test_shape_clusters_validates_shapes():
+    with pytest.raises(ValueError, match="expected cluster of shape"):
+        ShapeClusters(
+            stroke_id=np.arange(3), cluster=np.zeros(2, np.int64), n_clusters=1, eps=0.1, eps_source="knee",
+            pairs=np.zeros((0, 2), np.int64), scores=np.zeros(0), n_candidates=0,
+        )
+    with pytest.raises(ValueError, match="expected eps_source"):
+        ShapeClusters(
+            stroke_id=np.arange(1), cluster=np.zeros(1, np.int64), n_clusters=1, eps=0.1, eps_source="elbow",
+            pairs=np.zeros((0, 2), np.int64), scores=np.zeros(0), n_candidates=0,
+        )
+
+
+def test_score_is_symmetric_average_of_both_directions():
+    # j loops around i: from i's side, one run whose corresponding tangents on j cancel
+    # (score 0); from j's side, two runs each parallel to i (score 1) → average 0.5
+    i = _segment([0, 0, 0], [0.2, 0, 0])
+    j = np.array([[0.05, 0.8 * W, 0], [0.26, 0.8 * W, 0], [0.26, -0.8 * W, 0], [0.05, -0.8 * W, 0]])
+    forward = cluster_shape_strokes(_strokes([i, j]), eps=0.3)
+    backward = cluster_shape_strokes(_strokes([j, i]), eps=0.3)
+    assert _score(forward, 0, 1) == pytest.approx(_score(backward, 0, 1), abs=1e-12)
+    assert _score(forward, 0, 1) == pytest.approx(0.5, abs=0.05)
+    assert forward.n_clusters == 2  # distance 0.5 > eps
+
+
+def test_perfect_scores_stay_stored_and_give_a_positive_knee():
+    # exact over-sketches score 1 (distance 0): kept as stored entries (1e-12), so the knee
+    # of the 1-NN curve lands on them with a positive ε and they still join
+    polylines = []
+    for k in range(6):
+        y = 0.05 * k
+        polylines += [_segment([0, y, 0], [0.2, y, 0]), _segment([0, y + 0.3 * W, 0], [0.2, y + 0.3 * W, 0])]
+    c, d = np.array([0.1, 0.0, 0]), np.array([np.cos(0.9), np.sin(0.9), 0]) * 0.01
+    polylines += [np.array([c - d, c + d]), np.array([c + [0, 0.1, 0] - d, c + [0, 0.1, 0] + d])]
+    result = cluster_shape_strokes(_strokes(polylines))
+    assert result.scores.max() == 1.0
+    assert result.eps_source == "knee" and 0 < result.eps < 1e-9
+    assert result.n_clusters == 6 + 2
+    assert result.cluster[:12].tolist() == np.repeat(np.arange(6), 2).tolist()

@@ -1,0 +1,268 @@
+"""Tests of topology recovery on hand-made curves."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.interpolate import BSpline, make_lsq_spline
+
+from nodes.network.curve_network import FREE_END, JUNCTION, CurveNetwork
+from nodes.network.edge_curves import EdgeCurves
+from nodes.network.recover_topology import recover_topology
+from s2s_graph.artifacts import Ragged
+
+W = 0.005  # inkWidth, metres
+
+
+def _fit(polyline, n_control: int = 6, n_points: int = 60) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Knots, control points and sample points of a clamped cubic fitted to a polyline."""
+    polyline = np.asarray(polyline, dtype=np.float64)
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(polyline, axis=0), axis=1))])
+    x = np.linspace(0.0, 1.0, n_points)
+    y = np.stack([np.interp(x * s[-1], s, polyline[:, k]) for k in range(3)], axis=1)
+    t = np.concatenate([np.zeros(3), np.linspace(0, 1, n_control - 2), np.ones(3)])
+    spline = make_lsq_spline(x, y, t, 3)
+    return t, np.asarray(spline.c, np.float64), y
+
+
+def _curves(polylines, *, width: float = W) -> EdgeCurves:
+    fitted = [_fit(p) for p in polylines]
+    m = len(polylines)
+    return EdgeCurves(
+        cluster=np.arange(m, dtype=np.int64),
+        knots=Ragged.from_list([f[0] for f in fitted], dtype=np.float64),
+        control_points=Ragged.from_list([f[1] for f in fitted], dtype=np.float64, width=(3,)),
+        points=Ragged.from_list([f[2] for f in fitted], dtype=np.float64, width=(3,)),
+        width=np.full(m, width),
+        strokes=Ragged.from_list([np.array([10 * i, 10 * i + 1]) for i in range(m)], dtype=np.int64),
+    )
+
+
+def _seg(a, b) -> np.ndarray:
+    return np.array([a, b], dtype=np.float64)
+
+
+def _degree(net: CurveNetwork) -> np.ndarray:
+    return np.bincount(net.curve_nodes.ravel(), minlength=len(net.node_positions))
+
+
+def _spline(net: CurveNetwork, i: int) -> BSpline:
+    return BSpline(net.knots[i], net.control_points[i], 3)
+
+
+def _assert_ends_on_nodes(net: CurveNetwork) -> None:
+    for i in range(net.n_curves):
+        spline = _spline(net, i)
+        np.testing.assert_allclose(spline(0.0), net.node_positions[net.curve_nodes[i, 0]], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(spline(1.0), net.node_positions[net.curve_nodes[i, 1]], rtol=0, atol=1e-12)
+
+
+def _max_deviation(net: CurveNetwork, i: int, polyline: np.ndarray) -> float:
+    """Largest distance from the fitted curve i to the infinite line through a 2-point polyline."""
+    p = _spline(net, i)(np.linspace(0, 1, 200))
+    a, b = polyline
+    t = (b - a) / np.linalg.norm(b - a)
+    d = p - a
+    return float(np.linalg.norm(d - np.outer(d @ t, t), axis=1).max())
+
+
+def test_l_corner_with_a_gap_of_one_width_gets_one_junction_at_the_corner():
+    a = W / np.sqrt(2)  # the two ends are 1 × W apart, each a / W from the corner (0, 0, 0)
+    lines = [_seg([-0.2, 0, 0], [-a, 0, 0]), _seg([0, a, 0], [0, 0.2, 0])]
+    net = recover_topology(_curves(lines))
+    assert net.n_curves == 2
+    junctions = np.flatnonzero(net.node_kind == JUNCTION)
+    assert len(junctions) == 1 and np.sum(net.node_kind == FREE_END) == 2
+    j = junctions[0]
+    assert net.curve_nodes[0, 1] == j and net.curve_nodes[1, 0] == j
+    assert np.linalg.norm(net.node_positions[j]) < 0.1 * W  # the mean of the two ends is 0.5 W away
+    _assert_ends_on_nodes(net)
+    # the free ends stay at the input ends; the curves stay on their lines
+    np.testing.assert_allclose(net.node_positions[net.curve_nodes[0, 0]], [-0.2, 0, 0], atol=1e-9)
+    np.testing.assert_allclose(net.node_positions[net.curve_nodes[1, 1]], [0, 0.2, 0], atol=1e-9)
+    assert max(_max_deviation(net, i, lines[i]) for i in range(2)) < 0.5 * W
+
+
+def test_junction_is_where_the_tangent_lines_meet_not_the_mean_of_the_ends():
+    lines = [_seg([-0.2, 0, 0], [-0.1 * W, 0, 0]), _seg([0, 1.2 * W, 0.0], [0, 0.2, 0])]  # ends 1.2 W apart
+    net = recover_topology(_curves(lines))
+    j = np.flatnonzero(net.node_kind == JUNCTION)
+    assert len(j) == 1
+    assert np.linalg.norm(net.node_positions[j[0]]) < 0.05 * W
+    _assert_ends_on_nodes(net)
+
+
+def test_nearly_collinear_ends_meet_between_them_not_where_the_lines_cross():
+    # the tangent lines cross ~40 W to the left; the regulariser keeps the junction near the ends
+    lines = [_seg([-0.2, 0, 0], [-0.5 * W, 0, 0]), _seg([0.5 * W, 0.05 * W, 0], [0.2, 0.1 * W, 0])]
+    net = recover_topology(_curves(lines))
+    j = np.flatnonzero(net.node_kind == JUNCTION)
+    assert len(j) == 1 and net.n_curves == 2
+    assert np.linalg.norm(net.node_positions[j[0]]) < 1.0 * W
+    _assert_ends_on_nodes(net)
+
+
+def test_t_junction_splits_the_crossbar_and_three_curves_meet():
+    lines = [_seg([-0.1, 0, 0], [0.1, 0, 0]), _seg([0, W, 0], [0, 0.2, 0])]
+    net = recover_topology(_curves(lines))
+    assert net.n_curves == 3
+    junctions = np.flatnonzero(net.node_kind == JUNCTION)
+    assert len(junctions) == 1 and np.sum(net.node_kind == FREE_END) == 3
+    j = junctions[0]
+    assert _degree(net)[j] == 3
+    assert np.linalg.norm(net.node_positions[j]) < 0.1 * W
+    # the two crossbar pieces keep its strokes and width, and meet end to start
+    bar = [i for i in range(3) if net.strokes[i].tolist() == [0, 1]]
+    assert len(bar) == 2 and net.curve_nodes[bar[0], 1] == j and net.curve_nodes[bar[1], 0] == j
+    stem = [i for i in range(3) if net.strokes[i].tolist() == [10, 11]]
+    assert len(stem) == 1 and net.curve_nodes[stem[0], 0] == j
+    np.testing.assert_array_equal(net.width, np.full(3, W))
+    _assert_ends_on_nodes(net)
+
+
+def test_crossing_curves_split_both_into_a_degree_four_junction():
+    lines = [_seg([-0.1, 0, 0], [0.1, 0, 0]), _seg([0, -0.1, 0.2 * W], [0, 0.1, 0.2 * W])]
+    net = recover_topology(_curves(lines))
+    assert net.n_curves == 4
+    junctions = np.flatnonzero(net.node_kind == JUNCTION)
+    assert len(junctions) == 1 and _degree(net)[junctions[0]] == 4
+    assert np.linalg.norm(net.node_positions[junctions[0]] - [0, 0, 0.1 * W]) < 0.5 * W
+    _assert_ends_on_nodes(net)
+
+
+def test_three_curves_meeting_at_a_y_give_one_junction_of_degree_three():
+    directions = [np.array([np.cos(a), np.sin(a), 0.0]) for a in np.deg2rad([90, 210, 330])]
+    lines = [_seg(0.5 * W * d, 0.15 * d) for d in directions]  # ends 0.87 W apart
+    net = recover_topology(_curves(lines))
+    assert net.n_curves == 3
+    junctions = np.flatnonzero(net.node_kind == JUNCTION)
+    assert len(junctions) == 1 and _degree(net)[junctions[0]] == 3
+    assert np.linalg.norm(net.node_positions[junctions[0]]) < 0.25 * W
+    assert np.all(net.curve_nodes[:, 0] == junctions[0])
+    _assert_ends_on_nodes(net)
+
+
+def test_parallel_curves_five_widths_apart_stay_unconnected():
+    lines = [_seg([0, 0, 0], [0.2, 0, 0]), _seg([0, 5 * W, 0], [0.2, 5 * W, 0])]
+    net = recover_topology(_curves(lines))
+    assert net.n_curves == 2
+    assert np.all(net.node_kind == FREE_END) and len(net.node_kind) == 4
+    _assert_ends_on_nodes(net)
+
+
+def test_parallel_curves_one_width_apart_connect():
+    # control: the same pair closer than 1.5 W is connected (so the test above can fail)
+    lines = [_seg([0, 0, 0], [0.2, 0, 0]), _seg([0, W, 0], [0.2, W, 0])]
+    net = recover_topology(_curves(lines))
+    assert np.any(net.node_kind == JUNCTION)
+
+
+def test_closed_triangle_gives_three_junctions_of_degree_two():
+    vertices = np.array([[0, 0, 0], [0.2, 0, 0], [0.1, 0.2 * np.sqrt(3) / 2, 0]])
+    lines = []
+    for i in range(3):
+        a, b = vertices[i], vertices[(i + 1) % 3]
+        t = (b - a) / np.linalg.norm(b - a)
+        lines.append(_seg(a + 0.4 * W * t, b - 0.4 * W * t))
+    net = recover_topology(_curves(lines))
+    assert net.n_curves == 3
+    assert np.all(net.node_kind == JUNCTION) and len(net.node_kind) == 3
+    np.testing.assert_array_equal(_degree(net), [2, 2, 2])
+    for v in vertices:  # the mean of the two ends at a corner is 0.35 W from it
+        assert np.min(np.linalg.norm(net.node_positions - v, axis=1)) < 0.1 * W
+    for i in range(3):  # curve i ends where curve i + 1 starts
+        assert net.curve_nodes[i, 1] == net.curve_nodes[(i + 1) % 3, 0]
+    _assert_ends_on_nodes(net)
+
+
+def test_a_curve_alone_has_two_free_ends_at_its_ends():
+    arc = np.stack([np.cos(np.linspace(0, 2, 30)), np.sin(np.linspace(0, 2, 30)), np.zeros(30)], axis=1) * 0.1
+    curves = _curves([arc])
+    net = recover_topology(curves)
+    assert net.n_curves == 1 and len(net.node_kind) == 2 and np.all(net.node_kind == FREE_END)
+    original = BSpline(curves.knots[0], curves.control_points[0], 3)
+    np.testing.assert_allclose(net.node_positions[net.curve_nodes[0]], original([0.0, 1.0]), atol=1e-12)
+    np.testing.assert_array_equal(net.strokes[0], [0, 1])
+    _assert_ends_on_nodes(net)
+    # the refit stays close to the input arc
+    p = _spline(net, 0)(np.linspace(0, 1, 100))
+    assert np.abs(np.linalg.norm(p[:, :2], axis=1) - 0.1).max() < 0.2 * W
+
+
+def test_overshooting_end_is_trimmed_to_the_junction():
+    lines = [_seg([-0.1, 0, 0], [0.1, 0, 0]), _seg([0, -0.6 * W, 0], [0, 0.2, 0])]  # stem crosses by 0.6 W
+    net = recover_topology(_curves(lines))
+    assert net.n_curves == 3
+    junctions = np.flatnonzero(net.node_kind == JUNCTION)
+    assert len(junctions) == 1 and _degree(net)[junctions[0]] == 3
+    stem = next(i for i in range(3) if net.strokes[i].tolist() == [10, 11])
+    assert _spline(net, stem)(np.linspace(0, 1, 100))[:, 1].min() > -0.2 * W
+    _assert_ends_on_nodes(net)
+
+
+def test_empty_input_gives_an_empty_network():
+    net = recover_topology(_curves([]))
+    assert net.n_curves == 0 and len(net.node_positions) == 0
+
+
+def _mixed() -> EdgeCurves:
+    a = W / np.sqrt(2)
+    return _curves([
+        _seg([-0.2, 0, 0], [-a, 0, 0]), _seg([0, a, 0], [0, 0.2, 0]),          # L
+        _seg([-0.1, 0.1, 0], [-W, 0.1, 0]),                                    # stem of a T on the L's upright
+        _seg([0.3, 0, 0.01], [0.4, 0.05, 0.02]),                               # alone
+    ])
+
+
+def test_deterministic_and_does_not_mutate_its_input():
+    curves = _mixed()
+    before = {name: getattr(curves, name) for name in ("knots", "control_points", "points", "strokes")}
+    copies = {name: (r.values.copy(), r.offsets.copy()) for name, r in before.items()}
+    width = curves.width.copy()
+    first, second = recover_topology(curves), recover_topology(curves)
+    for name in ("node_positions", "node_kind", "curve_nodes", "width"):
+        np.testing.assert_array_equal(getattr(first, name), getattr(second, name))
+    for name in ("knots", "control_points", "strokes"):
+        np.testing.assert_array_equal(getattr(first, name).values, getattr(second, name).values)
+        np.testing.assert_array_equal(getattr(first, name).offsets, getattr(second, name).offsets)
+    for name, (values, offsets) in copies.items():
+        np.testing.assert_array_equal(getattr(curves, name).values, values)
+        np.testing.assert_array_equal(getattr(curves, name).offsets, offsets)
+    np.testing.assert_array_equal(curves.width, width)
+    # L junction + T junction (the upright split in two), the lone curve's 2 ends, 3 other free ends
+    assert np.sum(first.node_kind == JUNCTION) == 2 and np.sum(first.node_kind == FREE_END) == 5
+    assert first.n_curves == 5
+    _assert_ends_on_nodes(first)
+
+
+def test_n_control_points_sets_the_output_spline_size():
+    net = recover_topology(_mixed(), n_control_points=7)
+    assert np.all(net.control_points.lengths() == 7) and np.all(net.knots.lengths() == 11)
+    _assert_ends_on_nodes(net)
+
+
+@pytest.mark.parametrize(("kwargs", "match"), [
+    ({"radius_scale": 0.0}, r"expected radius_scale > 0, got 0.0"),
+    ({"radius_scale": float("nan")}, r"expected radius_scale > 0, got nan"),
+    ({"samples_per_width": -1.0}, r"expected samples_per_width > 0, got -1.0"),
+    ({"endpoint_fraction": 0.6}, r"expected endpoint_fraction in \[0, 0.5\], got 0.6"),
+    ({"endpoint_fraction": -0.1}, r"expected endpoint_fraction in \[0, 0.5\], got -0.1"),
+    ({"n_control_points": 3}, r"expected an integer n_control_points >= 4, got 3"),
+    ({"n_control_points": 5.0}, r"expected an integer n_control_points >= 4, got 5.0"),
+    ({"n_control_points": True}, r"expected an integer n_control_points >= 4, got True"),
+    ({"regularization": 0.0}, r"expected regularization > 0, got 0.0"),
+])
+def test_invalid_parameters_are_rejected(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        recover_topology(_mixed(), **kwargs)
+
+
+def test_invalid_curves_are_rejected():
+    curves = _mixed()
+    bad_width = EdgeCurves(curves.cluster, curves.knots, curves.control_points, curves.points,
+                           np.array([W, 0.0, W, W]), curves.strokes)
+    with pytest.raises(ValueError, match=r"expected positive finite widths, got \[0.\]"):
+        recover_topology(bad_width)
+    flat = Ragged(curves.control_points.values[:, :2].copy(), curves.control_points.offsets)
+    bad_points = EdgeCurves(curves.cluster, curves.knots, flat, curves.points, curves.width, curves.strokes)
+    with pytest.raises(ValueError, match=r"curve 0: expected knots .* got knots \(10,\) and control points \(6, 2\)"):
+        recover_topology(bad_points)

@@ -1,6 +1,7 @@
 """The simulated MR.Sketch-like dataset: manifest -> one simulated sketch per entry -> its table;
 each sketch's stroke features -> the relevance table, the ablation study and the trained stroke
-type classifier -> every sketch's stroke types (cross-fitted) and their scores."""
+type classifier -> every sketch's stroke types (cross-fitted) and their scores; the Shape strokes
+-> clusters -> edge curves -> the curve network, scored against the ground truth."""
 from __future__ import annotations
 
 import tomllib
@@ -13,6 +14,12 @@ from nodes.classify.feature_significance import feature_significance
 from nodes.classify.train_classifier import train_classifier
 from nodes.classify.training_set import training_set
 from nodes.dataset.dataset_table import dataset_table
+from nodes.network.cluster_shape_strokes import cluster_shape_strokes
+from nodes.network.consolidate_clusters import consolidate_clusters
+from nodes.network.evaluate_network import evaluate_network
+from nodes.network.network_scores import network_scores
+from nodes.network.preprocess_shape_strokes import preprocess_shape_strokes
+from nodes.network.recover_topology import recover_topology
 from nodes.dataset.sketch_counts import sketch_counts
 from nodes.features.stroke_features import stroke_features
 from nodes.simulate.simulate_sketch import simulate_sketch
@@ -69,6 +76,12 @@ def dataset_pipeline() -> Pipeline:
             node(classify_strokes, inputs=["features", "classifier"], outputs="stroke_types"),
             node(classification_scores, inputs=["stroke_types", "features"], outputs="classification_scores",
                  fan_in=True),
+            node(preprocess_shape_strokes, inputs=["sketch", "stroke_types"], outputs="shape_strokes"),
+            node(cluster_shape_strokes, inputs="shape_strokes", outputs="shape_clusters"),
+            node(consolidate_clusters, inputs=["shape_strokes", "shape_clusters"], outputs="edge_curves"),
+            node(recover_topology, inputs="edge_curves", outputs="curve_network"),
+            node(evaluate_network, inputs=["curve_network", "shape_clusters", "sketch"], outputs="network_evaluation"),
+            node(network_scores, inputs="network_evaluation", outputs="network_scores", fan_in=True),
         ],
         sources=["spec"],
     )

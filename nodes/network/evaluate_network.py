@@ -1,0 +1,234 @@
+"""How well a recovered curve network (and its Shape stroke clusters) matches the ground truth."""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from scipy.spatial.distance import cdist
+from sklearn.metrics import adjusted_rand_score
+
+from nodes.sketch.model import SHAPE, Sketch
+
+from ._matching import (
+    PolylineIndex,
+    chains,
+    distance_to_polyline,
+    f1,
+    match_within,
+    resample_polyline,
+    sample_curve,
+)
+from .curve_network import CurveNetwork
+from .shape_clusters import ShapeClusters
+
+#: Sample spacing of the GT edges' KD-tree (only shortlists segments), in median inkWidths.
+_INDEX_SPACING = 0.5
+
+
+def evaluate_network(
+    network: CurveNetwork,
+    clusters: ShapeClusters,
+    sketch: Sketch,
+    *,
+    tau_scale: float = 2.0,
+    samples: int = 32,
+) -> dict[str, Any]:
+    """Shape clustering, junction, edge and deviation scores against the sketch's ground truth.
+
+    **Tolerance.** τ = ``tau_scale`` × the median inkWidth over all the sketch's strokes.
+
+    **Shape clustering.** Over the strokes of ``clusters`` whose GT label is Shape, the
+    adjusted Rand index (``sklearn.metrics.adjusted_rand_score``) and the purity (Σ over
+    clusters of its most common GT edge's count / strokes) of the clusters against the GT
+    edge of each stroke. A stroke drawing several edges (``stroke_edges``) counts for the
+    one it covers most: the edge nearest (exact distance to its polyline) to the most of
+    the stroke's vertices; ties go to the smaller summed distance, then the lower edge id.
+    Strokes in ``clusters`` with a GT label other than Shape are left out and counted in
+    ``n_misclassified_in_clusters``; GT Shape strokes without any GT edge are left out
+    and counted in ``n_without_gt_edge``. With no stroke left, ARI and purity are 0.
+
+    **Junctions.** The GT vertices are those of degree ≥ 1 (ends of at least one GT edge,
+    a closed edge counting twice; free ends of open objects included); the recovered
+    nodes are all network nodes, free ends included (a recovered free end should match a
+    GT vertex of degree 1). They are matched one-to-one by the Hungarian method on their
+    distances, pairs farther than τ excluded (the most pairs, then the least total
+    distance). Precision = matched / nodes, recall = matched / GT vertices, F1.
+
+    **Edges.** The recovered curves are grouped into *chains*: maximal paths through
+    nodes of degree 2 that are not matched to a GT vertex (a matched degree-2 node is a
+    real corner, such as a square's). A chain and a GT edge are a candidate pair when the
+    chain's two end nodes are the nodes matched to the edge's two end vertices (both
+    matched; for a closed edge, a chain from and back to its vertex's node), with
+    symmetric mean deviation ≤ τ: the mean of (the mean distance from ``samples`` points
+    per curve, uniform in arc length, to the GT polyline) and (the mean distance from as
+    many points, uniform in arc length on the GT polyline, to the chain's sample
+    polyline). Candidates are matched one-to-one (Hungarian, least total deviation), so
+    duplicate chains do not count twice. Precision = matched chains / chains, recall =
+    matched GT edges / GT edges, F1.
+
+    **Curve deviation.** For every recovered curve, the mean distance from its
+    ``samples`` points (uniform in arc length) to the nearest GT edge polyline (exact,
+    any edge), divided by the curve's width; ``curve_deviation`` is the mean and
+    ``curve_deviation_max`` the largest over curves.
+
+    Without curves (or nodes, or GT vertices/edges) the fractions and deviations whose
+    denominator is empty are 0.
+
+    Parameters
+    ----------
+    network : CurveNetwork
+        The recovered network.
+    clusters : ShapeClusters
+        The Shape stroke clusters the network came from (stroke ids of ``sketch``).
+    sketch : Sketch
+        The sketch, with labels and ground truth.
+    tau_scale : float, default 2.0
+        Matching tolerance τ in median inkWidths, > 0.
+        An assumption: the paper has no quantitative evaluation against ground truth.
+    samples : int, default 32
+        Points sampled per recovered curve, >= 2.
+
+    Returns
+    -------
+    dict
+        ``{"tau", "n_gt_vertices", "n_gt_edges", "n_nodes", "n_curves", "n_chains",
+        "cluster_ari", "cluster_purity", "n_clustered_strokes", "n_misclassified_in_clusters",
+        "n_without_gt_edge", "junction_precision", "junction_recall", "junction_f1",
+        "n_matched_junctions", "edge_precision", "edge_recall", "edge_f1", "n_found_edges",
+        "curve_deviation", "curve_deviation_max"}``; fractions in [0, 1], τ in metres,
+        deviations relative to the curve width.
+
+    Raises
+    ------
+    ValueError
+        A sketch without ground truth or labels, parameters out of range, cluster strokes
+        not in the sketch, curves with non-positive widths or malformed splines.
+    """
+    gt = sketch.ground_truth
+    if gt is None:
+        raise ValueError(f"expected a sketch with ground truth, got none (sketch {sketch.sketch_id})")
+    if sketch.label is None:
+        raise ValueError(f"expected a labelled sketch, got label None (sketch {sketch.sketch_id})")
+    if not (np.isfinite(tau_scale) and tau_scale > 0):
+        raise ValueError(f"expected tau_scale > 0, got {tau_scale}")
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
+        raise ValueError(f"expected an integer samples >= 2, got {samples!r}")
+    samples = int(samples)
+    ink = np.asarray(sketch.ink_width, dtype=np.float64)
+    if ink.size == 0 or not np.all(np.isfinite(ink) & (ink > 0)):
+        raise ValueError(f"expected positive finite inkWidths, got {ink.size} strokes (sketch {sketch.sketch_id})")
+    width = np.asarray(network.width, dtype=np.float64)
+    if not np.all(np.isfinite(width) & (width > 0)):
+        raise ValueError(f"expected positive finite curve widths, got {width[~(np.isfinite(width) & (width > 0))][:3]}")
+    c_count, n_nodes = network.n_curves, len(network.node_positions)
+    knots = [np.asarray(network.knots[c], np.float64) for c in range(c_count)]
+    control = [np.asarray(network.control_points[c], np.float64) for c in range(c_count)]
+    for c, (t, p) in enumerate(zip(knots, control)):
+        if t.ndim != 1 or len(t) < 8 or p.shape != (len(t) - 4, 3) or not np.all(np.isfinite(p)):
+            raise ValueError(f"curve {c}: expected knots (n >= 8,) and finite control points (n − 4, 3), "
+                             f"got knots {t.shape} and control points {p.shape}")
+    tau = float(tau_scale * np.median(ink))
+    gt_edges = [np.asarray(gt.edges[e], np.float64).reshape(-1, 3) for e in range(gt.n_edges)]
+    if any(len(e) == 0 for e in gt_edges):
+        raise ValueError(f"expected GT edge polylines with at least one point (sketch {sketch.sketch_id})")
+
+    result: dict[str, Any] = {"tau": tau}
+    result.update(_cluster_scores(clusters, sketch, gt_edges))
+
+    # Junctions.
+    edge_vertices = np.asarray(gt.edge_vertices, np.int64).reshape(-1, 2)
+    degree = np.bincount(edge_vertices.ravel(), minlength=len(gt.vertices))
+    gt_vertex_ids = np.flatnonzero(degree >= 1)
+    nodes = np.asarray(network.node_positions, np.float64)
+    pairs = match_within(cdist(np.asarray(gt.vertices, np.float64)[gt_vertex_ids], nodes), tau) \
+        if len(gt_vertex_ids) and n_nodes else np.zeros((0, 2), np.int64)
+    node_of_vertex = {int(gt_vertex_ids[i]): int(j) for i, j in pairs}
+    matched_node = np.zeros(n_nodes, bool)
+    matched_node[pairs[:, 1]] = True
+    precision = len(pairs) / n_nodes if n_nodes else 0.0
+    recall = len(pairs) / len(gt_vertex_ids) if len(gt_vertex_ids) else 0.0
+    result.update({"n_gt_vertices": len(gt_vertex_ids), "n_gt_edges": int(gt.n_edges),
+                   "n_nodes": int(n_nodes), "n_curves": int(c_count),
+                   "junction_precision": precision, "junction_recall": recall,
+                   "junction_f1": f1(precision, recall), "n_matched_junctions": len(pairs)})
+
+    # Edges.
+    points = [sample_curve(t, p, samples) for t, p in zip(knots, control)]
+    curve_nodes = np.asarray(network.curve_nodes, np.int64).reshape(-1, 2)
+    chain_list = chains(curve_nodes, n_nodes, matched_node)
+    deviation = np.full((len(chain_list), gt.n_edges), np.inf)
+    for k, (start, end, sequence) in enumerate(chain_list):
+        chain_points = np.concatenate([points[c][::-1] if rev else points[c] for c, rev in sequence])
+        for e in range(gt.n_edges):
+            a, b = (node_of_vertex.get(int(v), -1) for v in edge_vertices[e])
+            if a < 0 or b < 0 or sorted((a, b)) != sorted((start, end)):
+                continue
+            forward = distance_to_polyline(chain_points, gt_edges[e]).mean()
+            backward = distance_to_polyline(resample_polyline(gt_edges[e], len(chain_points)), chain_points).mean()
+            deviation[k, e] = 0.5 * (forward + backward)
+    found = match_within(deviation, tau)
+    precision = len(found) / len(chain_list) if chain_list else 0.0
+    recall = len(found) / gt.n_edges if gt.n_edges else 0.0
+    result.update({"n_chains": len(chain_list), "edge_precision": precision, "edge_recall": recall,
+                   "edge_f1": f1(precision, recall), "n_found_edges": len(found)})
+
+    # Curve deviation.
+    if c_count and gt_edges:
+        index = PolylineIndex(gt_edges, _INDEX_SPACING * float(np.median(ink)))
+        relative = np.array([index.nearest(points[c]).mean() / width[c] for c in range(c_count)])
+        result.update({"curve_deviation": float(relative.mean()), "curve_deviation_max": float(relative.max())})
+    else:
+        result.update({"curve_deviation": 0.0, "curve_deviation_max": 0.0})
+    return {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in result.items()}
+
+
+def _cluster_scores(clusters: ShapeClusters, sketch: Sketch, gt_edges: list[np.ndarray]) -> dict[str, Any]:
+    gt = sketch.ground_truth
+    if gt is None:  # evaluate_network checks this first; repeated for the type checker
+        raise ValueError(f"expected a sketch with ground truth, got none (sketch {sketch.sketch_id})")
+    sketch_ids = np.asarray(sketch.stroke_id, np.int64)
+    order = np.argsort(sketch_ids, kind="stable")
+    ids = np.asarray(clusters.stroke_id, np.int64)
+    pos = np.searchsorted(sketch_ids[order], ids)
+    pos = np.minimum(pos, max(len(order) - 1, 0))
+    if len(ids) and (not len(order) or np.any(sketch_ids[order][pos] != ids)):
+        missing = ids[~np.isin(ids, sketch_ids)]
+        raise ValueError(f"expected cluster strokes of sketch {sketch.sketch_id}, got unknown ids {missing[:5].tolist()}")
+    stroke_index = order[pos] if len(ids) else np.zeros(0, np.int64)
+    labels = np.asarray(sketch.label)
+    truth, predicted = [], []
+    misclassified = without_edge = 0
+    for i, cluster in zip(stroke_index, np.asarray(clusters.cluster, np.int64)):
+        if labels[i] != SHAPE:
+            misclassified += 1
+            continue
+        candidates = np.asarray(gt.stroke_edges[int(i)], np.int64)
+        if not len(candidates):
+            without_edge += 1
+            continue
+        truth.append(_covered_most(sketch.stroke(int(i)), candidates, gt_edges))
+        predicted.append(int(cluster))
+    if truth:
+        ari = float(adjusted_rand_score(truth, predicted))
+        table: dict[int, dict[int, int]] = {}
+        for t, p in zip(truth, predicted):
+            table.setdefault(p, {}).setdefault(t, 0)
+            table[p][t] += 1
+        purity = sum(max(row.values()) for row in table.values()) / len(truth)
+    else:
+        ari = purity = 0.0
+    return {"cluster_ari": ari, "cluster_purity": float(purity), "n_clustered_strokes": len(truth),
+            "n_misclassified_in_clusters": misclassified, "n_without_gt_edge": without_edge}
+
+
+def _covered_most(vertices: np.ndarray, candidates: np.ndarray, gt_edges: list[np.ndarray]) -> int:
+    """The candidate GT edge nearest to the most vertices (ties: smaller summed distance, lower id)."""
+    candidates = np.unique(candidates)
+    if len(candidates) == 1 or not len(vertices):
+        return int(candidates[0])
+    distance = np.stack([distance_to_polyline(np.asarray(vertices, np.float64), gt_edges[e]) for e in candidates], axis=1)
+    nearest = np.argmin(distance, axis=1)
+    counts = np.bincount(nearest, minlength=len(candidates))
+    total = distance.sum(axis=0)
+    best = np.lexsort((candidates, total, -counts))[0]
+    return int(candidates[best])

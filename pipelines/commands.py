@@ -18,3 +18,6 @@ def register(sub: Any, benches: dict[str, Callable[[argparse.Namespace], dict[st
     benches["dataset"] = bench_dataset
     add_classifier_command(sub, common)
     benches["classifier"] = bench_classifier
+    from .cli_network import bench_network
+
+    benches["network"] = bench_network

@@ -89,4 +89,4 @@ def dataset_pipeline() -> Pipeline:
 
 def dataset_job() -> Job:
     return Job("dataset", dataset_pipeline(), dataset_items, "the 47-sketch MR.Sketch-like dataset with ground truth",
-               metrics="classification_scores")
+               metrics=("network_scores", "classification_scores"))

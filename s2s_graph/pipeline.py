@@ -174,7 +174,8 @@ class Job:
     pipeline: Pipeline
     items: Callable[..., Items]
     doc: str = ""
-    metrics: str | None = None  #: a dataset-level JSON artifact whose scalars ``s2s sweep`` tabulates
+    #: dataset-level JSON artifact(s) whose scalars ``s2s sweep`` tabulates
+    metrics: str | tuple[str, ...] | None = None
 
     def item_params(self) -> dict[str, Param]:
         return declared_params(self.items)

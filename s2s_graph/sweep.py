@@ -46,16 +46,25 @@ def grid(assignments: Iterable[str]) -> list[dict[str, dict[str, str]]]:
     return points
 
 
-def metrics_of(store: Store, record: Mapping[str, Any], artifact: str | None) -> dict[str, Any]:
-    """Scalar entries of the dataset-level *artifact* produced by *record*'s run."""
-    if not artifact:
-        return {}
-    for entry in record["executions"]:
-        if artifact in entry.get("outputs", {}):
-            value = store.load(entry["outputs"][artifact])
-            if isinstance(value, Mapping):
-                return {k: v for k, v in value.items() if isinstance(v, (int, float, str, bool))}
-    return {}
+def metrics_of(store: Store, record: Mapping[str, Any], artifact: str | tuple[str, ...] | None) -> dict[str, Any]:
+    """Scalar entries of the dataset-level *artifact* (or artifacts) produced by *record*'s run.
+
+    With several artifacts, a key that two of them share is prefixed ``artifact.key``.
+    """
+    names = (artifact,) if isinstance(artifact, str) else tuple(artifact or ())
+    found: dict[str, dict[str, Any]] = {}
+    for name in names:
+        for entry in record["executions"]:
+            if name in entry.get("outputs", {}):
+                value = store.load(entry["outputs"][name])
+                if isinstance(value, Mapping):
+                    found[name] = {k: v for k, v in value.items() if isinstance(v, (int, float, str, bool))}
+                break
+    counts: dict[str, int] = {}
+    for table in found.values():
+        for k in table:
+            counts[k] = counts.get(k, 0) + 1
+    return {(k if counts[k] == 1 else f"{name}.{k}"): v for name, table in found.items() for k, v in table.items()}
 
 
 def sweep(

@@ -125,3 +125,19 @@ def test_targets_run_only_what_they_need(job, store):
     assert by_node(record)["dataset_summary"]["computed"] == 1
     with pytest.raises(PipelineError, match=r"unknown target 'spectrm' \(did you mean 'spectrum'"):
         run_quiet(job, store, targets=["spectrm"])
+
+
+def test_metrics_from_several_artifacts_prefix_shared_keys(warm_store, cold_record):
+    from s2s_graph.sweep import metrics_of
+
+    one = metrics_of(warm_store, cold_record, "dataset_summary")
+    assert one and all("." not in k for k in one)
+
+    class FakeStore:
+        def load(self, h):
+            return {"a": {"accuracy": 0.9, "n": 3}, "b": {"edge_f1": 0.5, "n": 7, "rows": [1]}}[h]
+
+    record = {"executions": [{"outputs": {"scores": "a"}}, {"outputs": {"network": "b"}}]}
+    assert metrics_of(FakeStore(), record, ("scores", "network")) == {
+        "accuracy": 0.9, "scores.n": 3, "edge_f1": 0.5, "network.n": 7}
+    assert metrics_of(FakeStore(), record, ("missing",)) == {}

@@ -47,10 +47,10 @@ def _branch_lengths(tree: sparse.csr_matrix) -> list[tuple[int, np.ndarray, np.n
 
 def _branches(tree: sparse.csr_matrix, v: int) -> np.ndarray:
     """Component label of every vertex once ``v`` is removed (``v`` gets its own label)."""
-    cut = tree.tolil(copy=True)
-    cut[v, :] = 0
-    cut[:, v] = 0
-    _, labels = connected_components(cut.tocsr(), directed=False)
+    coo = tree.tocoo()
+    keep = (coo.row != v) & (coo.col != v)  # drop v's edges without a LIL round trip (8 s of 20 on P01_03)
+    cut = sparse.csr_matrix((coo.data[keep], (coo.row[keep], coo.col[keep])), shape=tree.shape)
+    _, labels = connected_components(cut, directed=False)
     return labels
 
 

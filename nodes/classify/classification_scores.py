@@ -5,6 +5,7 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
+from sklearn.metrics import accuracy_score, precision_score, recall_score
 
 from nodes.features.feature_table import FeatureTable
 from nodes.sketch.model import SCRIBBLE, SHAPE
@@ -49,10 +50,9 @@ def classification_scores(types: Mapping[str, StrokeTypes], tables: Mapping[str,
                            "accuracy": 1.0 - errors / max(int(keep.sum()), 1), "model": t.model,
                            "fallback": int(t.fallback.sum())})
     truth, pred = np.concatenate(truth_all), np.concatenate(pred_all)
-    tp = int(((pred == SHAPE) & (truth == SHAPE)).sum())
     return {
-        "accuracy": float((truth == pred).mean()) if truth.size else float("nan"),
-        "precision": tp / max(int((pred == SHAPE).sum()), 1),
-        "recall": tp / max(int((truth == SHAPE).sum()), 1),
+        "accuracy": float(accuracy_score(truth, pred)) if truth.size else float("nan"),
+        "precision": float(precision_score(truth, pred, pos_label=SHAPE, zero_division=0)),
+        "recall": float(recall_score(truth, pred, pos_label=SHAPE, zero_division=0)),
         "n": int(truth.size), "errors": int((truth != pred).sum()), "sketches": per_sketch,
     }

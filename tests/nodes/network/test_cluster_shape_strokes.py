@@ -1,46 +1,14 @@
 """Tests of Shape stroke clustering on hand-made polylines."""
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 
 from nodes.network.cluster_shape_strokes import cluster_shape_strokes
 from nodes.network.preprocessed_strokes import PreprocessedStrokes
 from nodes.network.shape_clusters import ShapeClusters
-from s2s_graph.artifacts import Ragged
 
-W = 0.005  # inkWidth, metres
-
-
-def _resample(polyline: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
-    polyline = np.asarray(polyline, dtype=np.float64)
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(polyline, axis=0), axis=1))])
-    n = max(int(np.ceil(s[-1] / spacing)) + 1, 2)
-    u = np.linspace(0.0, s[-1], n)
-    points = np.stack([np.interp(u, s, polyline[:, c]) for c in range(3)], axis=1)
-    tangents = np.gradient(points, axis=0)
-    return points, tangents / np.linalg.norm(tangents, axis=1, keepdims=True)
-
-
-def _strokes(polylines: list[np.ndarray], *, width: float = W, spacing: float | None = None) -> PreprocessedStrokes:
-    """PreprocessedStrokes from polylines resampled at ~width/2, with placeholder splines."""
-    sampled = [_resample(p, spacing or width / 2) for p in polylines]
-    points = [p for p, _ in sampled]
-    m = len(polylines)
-    knots = [np.array([0, 0, 0, 0, 1, 1, 1, 1], float) for _ in range(m)]
-    coefficients = [p[np.linspace(0, len(p) - 1, 4).round().astype(int)] for p in points]
-    return PreprocessedStrokes(
-        stroke_id=np.arange(100, 100 + m, dtype=np.int64),
-        stroke_index=np.arange(m, dtype=np.int64),
-        width=np.full(m, width),
-        length=np.array([np.linalg.norm(np.diff(p, axis=0), axis=1).sum() for p in points]),
-        points=Ragged.from_list(points, dtype=np.float64, width=(3,)),
-        tangents=Ragged.from_list([t for _, t in sampled], dtype=np.float64, width=(3,)),
-        knots=Ragged.from_list(knots, dtype=np.float64),
-        coefficients=Ragged.from_list(coefficients, dtype=np.float64, width=(3,)),
-        canvas_id=np.full(m, -1, np.int64),
-    )
+from .helpers import W, make_strokes
 
 
 def _segment(a, b) -> np.ndarray:
@@ -53,7 +21,7 @@ def _score(result: ShapeClusters, i: int, j: int) -> float:
 
 
 def test_over_sketched_strokes_one_reversed_form_one_cluster():
-    strokes = _strokes([
+    strokes = make_strokes([
         _segment([0, 0, 0], [0.2, 0, 0]),
         _segment([0.2, 0.3 * W, 0], [0.0, 0.3 * W, 0]),  # reversed, offset 0.3 width
     ])
@@ -65,14 +33,14 @@ def test_over_sketched_strokes_one_reversed_form_one_cluster():
 
 
 def test_parallel_edges_five_widths_apart_are_two_clusters():
-    strokes = _strokes([_segment([0, 0, 0], [0.2, 0, 0]), _segment([0, 5 * W, 0], [0.2, 5 * W, 0])])
+    strokes = make_strokes([_segment([0, 0, 0], [0.2, 0, 0]), _segment([0, 5 * W, 0], [0.2, 5 * W, 0])])
     result = cluster_shape_strokes(strokes)
     assert result.cluster.tolist() == [0, 1]
     assert result.pairs.shape == (0, 2)
 
 
 def test_l_corner_is_two_clusters_with_low_score():
-    strokes = _strokes([_segment([0, 0, 0], [0.2, 0, 0]), _segment([0.2, 0, 0], [0.2, 0.2, 0])])
+    strokes = make_strokes([_segment([0, 0, 0], [0.2, 0, 0]), _segment([0.2, 0, 0], [0.2, 0.2, 0])])
     result = cluster_shape_strokes(strokes)
     assert result.n_clusters == 2
     assert _score(result, 0, 1) < 0.3
@@ -89,7 +57,7 @@ def test_three_and_two_strokes_on_two_edges():
         off = rng.uniform(-0.4, 0.4) * W
         polylines.append(_segment([0.3, 0.1 + off, 0.0], [0.3, 0.1, 0.2 + 0.01 * k]))
     order = [3, 0, 4, 1, 2]  # interleave the edges in stroke order
-    result = cluster_shape_strokes(_strokes([polylines[k] for k in order]))
+    result = cluster_shape_strokes(make_strokes([polylines[k] for k in order]))
     assert result.n_clusters == 2
     assert result.cluster.tolist() == [0, 1, 0, 1, 1]
 
@@ -97,18 +65,18 @@ def test_three_and_two_strokes_on_two_edges():
 def test_curved_edge_over_sketched_is_one_cluster():
     t = np.linspace(0, np.pi / 2, 50)
     arc = np.stack([0.2 * np.cos(t), 0.2 * np.sin(t), np.zeros_like(t)], axis=1)
-    result = cluster_shape_strokes(_strokes([arc, arc[::-1] * (1 + 0.3 * W / 0.2)]))
+    result = cluster_shape_strokes(make_strokes([arc, arc[::-1] * (1 + 0.3 * W / 0.2)]))
     assert result.n_clusters == 1
     assert _score(result, 0, 1) > 0.95
 
 
 def test_single_stroke_and_no_stroke():
-    single = cluster_shape_strokes(_strokes([_segment([0, 0, 0], [0.1, 0, 0])]))
+    single = cluster_shape_strokes(make_strokes([_segment([0, 0, 0], [0.1, 0, 0])]))
     assert single.cluster.tolist() == [0]
     assert single.n_clusters == 1
     assert single.n_candidates == 0
     assert single.eps_source == "fallback"
-    empty = cluster_shape_strokes(_strokes([]))
+    empty = cluster_shape_strokes(make_strokes([]))
     assert empty.n_clusters == 0 and empty.cluster.shape == (0,)
 
 
@@ -119,13 +87,13 @@ def test_far_apart_strokes_are_never_examined():
         _segment([1, 1, 1], [1.1, 1, 1]),  # far from the others
         _segment([0.1 + 2 * W, 0, 0], [0.2, 0, 0]),  # boxes 2 widths apart: gap > 1.5 widths
     ]
-    result = cluster_shape_strokes(_strokes(polylines))
+    result = cluster_shape_strokes(make_strokes(polylines))
     assert result.n_candidates == 1
     assert result.pairs.tolist() == [[0, 1]]
     assert result.cluster.tolist() == [0, 0, 1, 2]
     # within the radius (1.2 widths gap) the pair is examined and continuing strokes join
     polylines[3] = _segment([0.1 + 1.2 * W, 0, 0], [0.2, 0, 0])
-    result = cluster_shape_strokes(_strokes(polylines))
+    result = cluster_shape_strokes(make_strokes(polylines))
     assert result.n_candidates == 3
     assert {tuple(p) for p in result.pairs.tolist()} <= {(0, 1), (0, 3), (1, 3)}
 
@@ -134,7 +102,7 @@ def test_deterministic_and_inputs_unchanged():
     rng = np.random.default_rng(1)
     polylines = [_segment(a, a + rng.normal(size=3) * 0.1) for a in rng.uniform(0, 0.3, size=(30, 3))]
     polylines += [p + [0, 0.3 * W, 0] for p in polylines[:10]]
-    strokes = _strokes(polylines)
+    strokes = make_strokes(polylines)
     before = strokes.points.values.copy()
     first, second = cluster_shape_strokes(strokes), cluster_shape_strokes(strokes)
     for name in ("cluster", "pairs", "scores", "stroke_id"):
@@ -160,10 +128,10 @@ def _knee_sketch() -> PreprocessedStrokes:
         c = np.array([0.1, y, 0])
         d = np.array([np.cos(np.radians(50)), np.sin(np.radians(50)), 0]) * 0.01
         polylines.append(np.array([c - d, c + d]))
-    return _strokes(polylines)
+    return make_strokes(polylines)
 
 
-def test_eps_from_the_knee_separates_the_crossing_strokes():
+def test_eps_from_the_knee_separates_the_crossingmake_strokes():
     result = cluster_shape_strokes(_knee_sketch())
     assert result.eps_source == "knee"
     assert 1e-6 < result.eps < 0.05
@@ -178,11 +146,11 @@ def test_eps_from_the_knee_separates_the_crossing_strokes():
 def test_eps_fallback_for_short_or_flat_curves():
     # two strokes: curve of 2 points
     two = cluster_shape_strokes(
-        _strokes([_segment([0, 0, 0], [0.2, 0, 0]), _segment([0, 0.3 * W, 0], [0.2, 0.3 * W, 0])]), eps_fallback=0.07
+        make_strokes([_segment([0, 0, 0], [0.2, 0, 0]), _segment([0, 0.3 * W, 0], [0.2, 0.3 * W, 0])]), eps_fallback=0.07
     )
     assert (two.eps, two.eps_source) == (0.07, "fallback")
     # many alike over-sketched pairs: flat curve, no outlier to cut off
-    flat = cluster_shape_strokes(_strokes([
+    flat = cluster_shape_strokes(make_strokes([
         _segment([0, y + dy, 0], [0.2, y + dy, 0]) for y in (0, 0.05, 0.1) for dy in (0, 0.3 * W)
     ]))
     assert flat.eps_source == "fallback"
@@ -197,7 +165,7 @@ def test_min_sequence_ignores_short_grazes():
     angle = np.radians(10)
     half = 0.1 * np.array([np.cos(angle), np.sin(angle), 0.0])
     b = _segment([0.1, 0, 0] - half, [0.1, 0, 0] + half)
-    strokes = _strokes([a, b])
+    strokes = make_strokes([a, b])
     scored = cluster_shape_strokes(strokes, min_sequence=2)
     assert _score(scored, 0, 1) > 0.9
     ignored = cluster_shape_strokes(strokes, min_sequence=50)
@@ -206,7 +174,7 @@ def test_min_sequence_ignores_short_grazes():
 
 
 def test_min_samples_two_makes_isolated_strokes_singletons():
-    strokes = _strokes([_segment([0, 0, 0], [0.2, 0, 0]), _segment([0, 5 * W, 0], [0.2, 5 * W, 0])])
+    strokes = make_strokes([_segment([0, 0, 0], [0.2, 0, 0]), _segment([0, 5 * W, 0], [0.2, 5 * W, 0])])
     result = cluster_shape_strokes(strokes, min_samples=2, eps=0.5)
     assert result.cluster.tolist() == [0, 1]
 
@@ -221,7 +189,7 @@ def test_230_strokes_one_cluster_per_edge_roughly():
         for _ in range(3):
             off = rng.normal(size=3) * 0.2 * W
             polylines.append(_segment(a + off, a + d + off))
-    strokes = _strokes(polylines[:230])
+    strokes = make_strokes(polylines[:230])
     result = cluster_shape_strokes(strokes)  # its speed is measured by `s2s bench network`, not here
     assert result.n_strokes == 230
     assert 60 <= result.n_clusters <= 90
@@ -243,13 +211,13 @@ def test_230_strokes_one_cluster_per_edge_roughly():
     ],
 )
 def test_invalid_parameters(kwargs, match):
-    strokes = _strokes([_segment([0, 0, 0], [0.1, 0, 0])])
+    strokes = make_strokes([_segment([0, 0, 0], [0.1, 0, 0])])
     with pytest.raises(ValueError, match=match):
         cluster_shape_strokes(strokes, **kwargs)
 
 
 def test_invalid_widths():
-    strokes = _strokes([_segment([0, 0, 0], [0.1, 0, 0])], width=W)
+    strokes = make_strokes([_segment([0, 0, 0], [0.1, 0, 0])], width=W)
     bad = PreprocessedStrokes(
         stroke_id=strokes.stroke_id, stroke_index=strokes.stroke_index, width=np.array([0.0]),
         length=strokes.length, points=strokes.points, tangents=strokes.tangents, knots=strokes.knots,
@@ -277,8 +245,8 @@ def test_score_is_symmetric_average_of_both_directions():
     # (score 0); from j's side, two runs each parallel to i (score 1) → average 0.5
     i = _segment([0, 0, 0], [0.2, 0, 0])
     j = np.array([[0.05, 0.8 * W, 0], [0.26, 0.8 * W, 0], [0.26, -0.8 * W, 0], [0.05, -0.8 * W, 0]])
-    forward = cluster_shape_strokes(_strokes([i, j]), eps=0.3)
-    backward = cluster_shape_strokes(_strokes([j, i]), eps=0.3)
+    forward = cluster_shape_strokes(make_strokes([i, j]), eps=0.3)
+    backward = cluster_shape_strokes(make_strokes([j, i]), eps=0.3)
     assert _score(forward, 0, 1) == pytest.approx(_score(backward, 0, 1), abs=1e-12)
     assert _score(forward, 0, 1) == pytest.approx(0.5, abs=0.05)
     assert forward.n_clusters == 2  # distance 0.5 > eps
@@ -293,7 +261,7 @@ def test_perfect_scores_stay_stored_and_give_a_positive_knee():
         polylines += [_segment([0, y, 0], [0.2, y, 0]), _segment([0, y + 0.3 * W, 0], [0.2, y + 0.3 * W, 0])]
     c, d = np.array([0.1, 0.0, 0]), np.array([np.cos(0.9), np.sin(0.9), 0]) * 0.01
     polylines += [np.array([c - d, c + d]), np.array([c + [0, 0.1, 0] - d, c + [0, 0.1, 0] + d])]
-    result = cluster_shape_strokes(_strokes(polylines))
+    result = cluster_shape_strokes(make_strokes(polylines))
     assert result.scores.max() == 1.0
     assert result.eps_source == "knee" and 0 < result.eps < 1e-9
     assert result.n_clusters == 6 + 2

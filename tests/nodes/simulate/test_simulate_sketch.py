@@ -7,7 +7,6 @@ import pytest
 
 import nodes.simulate.simulate_sketch as simulate
 from nodes.sketch.model import SHAPE
-from nodes.simulate.archetypes import ARCHETYPES
 from nodes.simulate.style import participant_style
 
 

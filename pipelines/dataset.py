@@ -80,7 +80,7 @@ def dataset_pipeline() -> Pipeline:
             node(cluster_shape_strokes, inputs="shape_strokes", outputs="shape_clusters"),
             node(consolidate_clusters, inputs=["shape_strokes", "shape_clusters"], outputs="edge_curves"),
             node(recover_topology, inputs="edge_curves", outputs="curve_network"),
-            node(evaluate_network, inputs=["curve_network", "shape_clusters", "sketch"], outputs="network_evaluation"),
+            node(evaluate_network, inputs=["curve_network", "shape_clusters", "shape_strokes", "sketch"], outputs="network_evaluation"),
             node(network_scores, inputs="network_evaluation", outputs="network_scores", fan_in=True),
         ],
         sources=["spec"],

@@ -141,56 +141,54 @@ def _split(tree, points, vertices, junctions, order, min_reach) -> list[Piece]:
 
 
 def order_piece(tree: sparse.csr_matrix, piece: Piece, points: np.ndarray, radius: float) -> np.ndarray:
-    """Indices of the piece's vertices in order along its tree path.
+    """Indices of the piece's vertices in order from one end of the piece to the other.
 
-    The path is the diameter of the piece's tree (farthest vertex from vertex 0, then the
-    farthest from that one, by tree distance), except that junction vertices must be ends
-    so the curves of a split cluster meet there: one junction → the path from it to the
-    vertex farthest from it; two or more → the path between the two first. Vertices off
-    the path within ``radius`` of it are inserted at the arc length of their projection on
-    the path polyline (ties keep the path vertex first); the others (spurs) are dropped.
+    Distances are shortest paths in the *near graph*: the tree's edges plus every pair of
+    vertices within ``radius``. The ends are the two vertices farthest apart in it (the
+    farthest from vertex 0, then the farthest from that one), except that junction
+    vertices must be ends so the curves of a split cluster meet there: one junction → it and
+    the vertex farthest from it; two or more → the first two. Vertices farther than
+    ``radius`` from every vertex of the tree path between the ends (spurs) are dropped; the
+    others are ordered by u = d_s / (d_s + d_e), d_s and d_e their distances to the two
+    ends (the ends first and last). Distances along the tree alone (the paper's diameter
+    path) fail when over-sketched strokes stay apart after thinning: the tree of such a
+    "ladder" runs out along one strand and back along another, its diameter is that U,
+    and the order along it folds back on itself.
     """
     vertices = piece.vertices
     if len(vertices) == 1:
         return vertices.copy()
     local = tree[vertices][:, vertices].tocsr()
+    p = points[vertices]
+    pairs = cKDTree(p).query_pairs(radius, output_type="ndarray")
+    near = local
+    if len(pairs):
+        # + 1e-12: a zero weight would read as "no edge" for repeated points.
+        length = np.linalg.norm(p[pairs[:, 0]] - p[pairs[:, 1]], axis=1) + 1e-12
+        near_pairs = sparse.coo_matrix((length, (pairs[:, 0], pairs[:, 1])), shape=local.shape).tocsr()
+        near = local.maximum(near_pairs) if local.nnz else near_pairs
     index = {int(g): k for k, g in enumerate(vertices)}
     js = [index[j] for j in piece.junctions]
     if len(js) >= 2:
         start, end = js[0], js[1]
     else:
-        start = js[0] if js else int(np.argmax(dijkstra(local, directed=False, indices=0)))
-        end = None
-    dist, pred = dijkstra(local, directed=False, indices=start, return_predecessors=True)
-    if end is None:
-        end = int(np.argmax(dist))
+        start = js[0] if js else int(np.argmax(_finite(dijkstra(near, directed=False, indices=0))))
+        end = int(np.argmax(_finite(dijkstra(near, directed=False, indices=start))))
+    _, pred = dijkstra(local, directed=False, indices=start, return_predecessors=True)
     path = [end]
-    while path[-1] != start:
+    while path[-1] != start and pred[path[-1]] >= 0:
         path.append(int(pred[path[-1]]))
-    path = np.array(path[::-1])
-    p = points[vertices]
-    on_path = np.zeros(len(vertices), bool)
-    on_path[path] = True
-    off = np.flatnonzero(~on_path)
-    chain = p[path]
-    seg_len = np.linalg.norm(np.diff(chain, axis=0), axis=1)
-    arc = np.concatenate([[0.0], np.cumsum(seg_len)])
-    keys = [arc]
-    items = [path]
-    if off.size and len(path) >= 2:
-        a, b = chain[:-1], chain[1:]
-        ab = b - a
-        denom = np.maximum((ab * ab).sum(axis=1), 1e-300)
-        rel = p[off][:, None, :] - a[None]
-        t = np.clip((rel * ab[None]).sum(axis=2) / denom[None], 0.0, 1.0)
-        foot = a[None] + t[..., None] * ab[None]
-        d = np.linalg.norm(p[off][:, None, :] - foot, axis=2)
-        seg = np.argmin(d, axis=1)
-        close = d[np.arange(off.size), seg] <= radius
-        keys.append(arc[seg[close]] + t[np.arange(off.size), seg][close] * seg_len[seg[close]])
-        items.append(off[close])
-    key = np.concatenate(keys)
-    item = np.concatenate(items)
-    first = np.concatenate([np.zeros(len(path)), np.ones(len(item) - len(path))])
-    order = np.lexsort((first, key))
-    return vertices[item[order]]
+    gap, _ = cKDTree(p[path]).query(p, distance_upper_bound=radius * (1 + 1e-9))
+    keep = np.isfinite(gap)
+    d = dijkstra(near, directed=False, indices=[start, end])
+    total = d[0] + d[1]
+    u = np.divide(d[0], total, out=np.zeros_like(total), where=np.isfinite(total) & (total > 0))
+    keep &= np.isfinite(total)  # unreachable (cannot happen: the tree spans the piece)
+    u[start], u[end] = -1.0, 2.0  # the ends stay the ends
+    order = np.argsort(u, kind="stable")
+    return vertices[order[keep[order]]]
+
+
+def _finite(distance: np.ndarray) -> np.ndarray:
+    """*distance* with unreachable vertices (inf) at −1, so argmax picks a reachable one."""
+    return np.where(np.isfinite(distance), distance, -1.0)

@@ -21,7 +21,7 @@ def cluster_shape_strokes(
     min_samples: int = 1,
     eps: float | None = None,
     eps_fallback: float = 0.1,
-    min_sequence: int = 2,
+    min_sequence: int = 8,
     knee_min_span: float = 0.1,
 ) -> ShapeClusters:
     """Group the Shape strokes into clusters, one per depicted edge.
@@ -81,8 +81,14 @@ def cluster_shape_strokes(
     eps_fallback : float, default 0.1
         ε when no knee is found (score >= 0.9, a mean tangent angle of about 26°); an
         assumption, the paper gives none.
-    min_sequence : int, default 2
-        Minimum number of consecutive points of a matching sequence.
+    min_sequence : int, default 8
+        Minimum number of consecutive points of a matching sequence, >= 1. Our choice (the
+        paper sets none): 8 points span 3.5 inkWidths at the default resampling spacing
+        (0.5 inkWidth), longer than the overlap of two strokes that only meet at a junction
+        (an end overshooting by up to about a width, plus the 1.5-width radius), so
+        strokes of two edges meeting at a small angle or continuing each other through a
+        vertex are not scored as one edge. On mrsketch47 (predicted types): ARI 0.73 with 2,
+        0.85 with 8, 0.83 with 12.
     knee_min_span : float, default 0.1
         Minimum rise (distance units) of the 1-NN curve for its knee to be used.
 

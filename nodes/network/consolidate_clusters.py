@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import make_lsq_spline
+from scipy.interpolate import BSpline, make_lsq_spline
 from scipy.spatial import cKDTree
 
 from s2s_graph.artifacts import Ragged
@@ -14,6 +14,17 @@ from .preprocessed_strokes import PreprocessedStrokes
 from .shape_clusters import ShapeClusters
 
 _DEGREE = 3
+#: Samples of a fitted curve (uniform in u) onto which its points are projected in a parameter
+#: correction: a 4-control-point curve varies slowly, so the nearest sample is within
+#: 1/1024 of the curve's length of the exact closest point. A precision setting.
+_PROJECTION_SAMPLES = 1025
+#: Weight (× sqrt of the point count) of the first and last ordered point in a fit: the curve
+#: then ends within about a tenth of its residual of them. With equal weights, a curve that
+#: the control points cannot follow (a semicircular arch with 4) ends several widths inside
+#: its cluster and misses the curves it should meet. Our choice.
+_END_WEIGHT = 10.0
+#: Parameter margin by which a fitted curve is extrapolated at each end for the projection.
+_EXTEND = 0.25
 
 
 def consolidate_clusters(
@@ -28,6 +39,7 @@ def consolidate_clusters(
     emst_radius_scale: float = 3.0,
     branch_reach_scale: float = 2.0,
     mls_reach_scale: float = 3.0,
+    parameter_corrections: int = 3,
 ) -> EdgeCurves:
     """One cubic B-spline per bifurcation-free part of every Shape cluster.
 
@@ -73,11 +85,20 @@ def consolidate_clusters(
     (sum over the strokes of (last − first point) · (last − first ordered point) < 0).
 
     **Fit.** A least-squares cubic B-spline (``scipy.interpolate.make_lsq_spline``) with
-    ``n_control_points`` control points, clamped knots with uniform interior knots on the
+    ``n_control_points`` control points, the first and last ordered point weighted
+    :data:`_END_WEIGHT` · sqrt(point count) so the curve ends at the cluster's ends, clamped knots with uniform interior knots on the
     chord-length parameter normalised to [0, 1]. When there are too few points or distinct
     parameters for it (or the system is singular), it falls back to fewer control points
     (down to 4, a single cubic Bézier segment), and with fewer than 4 distinct points to the
     straight line through the two ends (4 evenly spaced collinear control points).
+    Then ``parameter_corrections`` rounds of parameter correction (Hoschek 1988): every point
+    takes the parameter of its closest point on the fitted curve extrapolated by a quarter
+    of its parameter range at each end (nearest of :data:`_PROJECTION_SAMPLES` samples
+    uniform in u), so that points past a fitted end pull it out, the parameters are rescaled to [0, 1]
+    and the curve is refitted. Our addition: the ordered points of a cluster whose strands
+    thinning did not merge zig-zag between them, so their chord length overstates the
+    progress along the edge (a 13 m edge drawn three times: 16.4 m), and a fit on it bends
+    away from the points and stops short of the edge's ends.
     A cluster thinned to a single point gives a degenerate curve (4 equal control points).
 
     **Strokes and width.** Each curve gets the cluster's mean inkWidth. An unsplit cluster's
@@ -111,6 +132,8 @@ def consolidate_clusters(
         (above the 1.5-width clustering radius, so unmerged parallel strands are no branch).
     mls_reach_scale : float, default 3.0
         Radius, × H, of the ball the EMST traversal collecting neighbourhoods stays in, >= 1.
+    parameter_corrections : int, default 3
+        Rounds of parameter correction of each fit, >= 0 (0: chord-length parameters only).
 
     Returns
     -------
@@ -125,6 +148,9 @@ def consolidate_clusters(
         bifurcation_ratio, n_control_points, mls_iterations, mls_tolerance,
         thickness_scale, emst_radius_scale, branch_reach_scale, mls_reach_scale,
     )
+    if isinstance(parameter_corrections, bool) or not isinstance(parameter_corrections, (int, np.integer)) \
+            or parameter_corrections < 0:
+        raise ValueError(f"expected integer parameter_corrections >= 0, got {parameter_corrections!r}")
     m = strokes.n_strokes
     if clusters.n_strokes != m:
         raise ValueError(f"expected clusters of the {m} strokes, got {clusters.n_strokes}")
@@ -181,7 +207,7 @@ def consolidate_clusters(
             chain = p[ordered]
             if np.dot(drawn, chain[-1] - chain[0]) < 0:
                 chain = chain[::-1]
-            knots, control = _fit(chain, n_control_points)
+            knots, control = _fit(chain, n_control_points, parameter_corrections)
             out_cluster.append(k)
             out_knots.append(knots)
             out_control.append(control)
@@ -240,23 +266,50 @@ def _piece_strokes(pieces, stroke_of_point: np.ndarray, member_strokes: np.ndarr
     return out
 
 
-def _fit(chain: np.ndarray, n_control: int) -> tuple[np.ndarray, np.ndarray]:
-    """Clamped least-squares cubic B-spline through the ordered points (with fallbacks)."""
+def _fit(chain: np.ndarray, n_control: int, corrections: int) -> tuple[np.ndarray, np.ndarray]:
+    """Clamped least-squares cubic B-spline of the ordered points, with parameter correction."""
     step = np.linalg.norm(np.diff(chain, axis=0), axis=1)
     s = np.concatenate([[0.0], np.cumsum(step)])
     if s[-1] <= 0:
         return _clamped(4), np.repeat(chain[:1], 4, axis=0)
     u = s / s[-1]
+    fit = _lsq(u, chain, n_control)
+    if fit is None:
+        return _clamped(4), chain[0] + np.linspace(0.0, 1.0, 4)[:, None] * (chain[-1] - chain[0])
+    # The curve is extended (its end polynomials extrapolated) so that points beyond a fitted
+    # end project beyond it and the refit reaches them.
+    grid = np.linspace(-_EXTEND, 1.0 + _EXTEND, _PROJECTION_SAMPLES)
+    for _ in range(corrections):
+        _, nearest = cKDTree(BSpline(*fit, _DEGREE, extrapolate=True)(grid)).query(chain)
+        u = grid[nearest]
+        if u[-1] < u[0]:  # keep the drawing direction of the ordered points
+            u = 1.0 - u
+        lo, hi = u.min(), u.max()
+        if hi - lo <= 0:
+            break
+        u = (u - lo) / (hi - lo)
+        order = np.argsort(u, kind="stable")
+        refit = _lsq(u[order], chain[order], n_control)
+        if refit is None:
+            break
+        fit = refit
+    return fit
+
+
+def _lsq(u: np.ndarray, points: np.ndarray, n_control: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """(knots, control points) of the LSQ fit at parameters *u* (sorted), fewer controls if needed."""
     distinct = len(np.unique(u))
+    weight = np.ones(len(u))
+    weight[[0, -1]] = _END_WEIGHT * np.sqrt(len(u))
     for n_c in range(min(n_control, distinct), _DEGREE, -1):
         knots = _clamped(n_c)
         try:
-            spline = make_lsq_spline(u, chain, knots, k=_DEGREE)
+            spline = make_lsq_spline(u, points, knots, k=_DEGREE, w=weight)
         except (ValueError, np.linalg.LinAlgError):
             continue
         if np.all(np.isfinite(spline.c)):
             return knots, np.asarray(spline.c, dtype=np.float64)
-    return _clamped(4), chain[0] + np.linspace(0.0, 1.0, 4)[:, None] * (chain[-1] - chain[0])
+    return None
 
 
 def _clamped(n_control: int) -> np.ndarray:

@@ -19,6 +19,7 @@ from ._matching import (
     sample_curve,
 )
 from .curve_network import CurveNetwork
+from .preprocessed_strokes import PreprocessedStrokes
 from .shape_clusters import ShapeClusters
 
 #: Sample spacing of the GT edges' KD-tree (only shortlists segments), in median inkWidths.
@@ -28,6 +29,7 @@ _INDEX_SPACING = 0.5
 def evaluate_network(
     network: CurveNetwork,
     clusters: ShapeClusters,
+    strokes: PreprocessedStrokes,
     sketch: Sketch,
     *,
     tau_scale: float = 2.0,
@@ -43,9 +45,13 @@ def evaluate_network(
     edge of each stroke. A stroke drawing several edges (``stroke_edges``) counts for the
     one it covers most: the edge nearest (exact distance to its polyline) to the most of
     the stroke's vertices; ties go to the smaller summed distance, then the lower edge id.
-    Strokes in ``clusters`` with a GT label other than Shape are left out and counted in
-    ``n_misclassified_in_clusters``; GT Shape strokes without any GT edge are left out
-    and counted in ``n_without_gt_edge``. With no stroke left, ARI and purity are 0.
+    A stroke cut into pieces counts with the cluster of its longest piece. The same
+    scores over the pieces (``piece_ari``, ``piece_purity``; each piece's edge is the one
+    of its stroke's edges nearest to most of its resampled points) show whether the cut
+    pieces found their own edges. Strokes in ``clusters`` with a GT label other than Shape
+    are left out and counted in ``n_misclassified_in_clusters``; GT Shape strokes without
+    any GT edge are left out and counted in ``n_without_gt_edge``. With no stroke left,
+    ARI and purity are 0.
 
     **Junctions.** The GT vertices are those of degree ≥ 1 (ends of at least one GT edge,
     a closed edge counting twice; free ends of open objects included); the recovered
@@ -80,6 +86,8 @@ def evaluate_network(
         The recovered network.
     clusters : ShapeClusters
         The Shape stroke clusters the network came from (stroke ids of ``sketch``).
+    strokes : PreprocessedStrokes
+        The pieces that were clustered (rows of ``clusters``).
     sketch : Sketch
         The sketch, with labels and ground truth.
     tau_scale : float, default 2.0
@@ -92,7 +100,7 @@ def evaluate_network(
     -------
     dict
         ``{"tau", "n_gt_vertices", "n_gt_edges", "n_nodes", "n_curves", "n_chains",
-        "cluster_ari", "cluster_purity", "n_clustered_strokes", "n_misclassified_in_clusters",
+        "cluster_ari", "cluster_purity", "piece_ari", "piece_purity", "n_clustered_strokes", "n_pieces", "n_misclassified_in_clusters",
         "n_without_gt_edge", "junction_precision", "junction_recall", "junction_f1",
         "n_matched_junctions", "edge_precision", "edge_recall", "edge_f1", "n_found_edges",
         "curve_deviation", "curve_deviation_max"}``; fractions in [0, 1], τ in metres,
@@ -102,7 +110,7 @@ def evaluate_network(
     ------
     ValueError
         A sketch without ground truth or labels, parameters out of range, cluster strokes
-        not in the sketch, curves with non-positive widths or malformed splines.
+        not in the sketch or not the rows of ``strokes``, curves with non-positive widths or malformed splines.
     """
     gt = sketch.ground_truth
     if gt is None:
@@ -133,7 +141,7 @@ def evaluate_network(
         raise ValueError(f"expected GT edge polylines with at least one point (sketch {sketch.sketch_id})")
 
     result: dict[str, Any] = {"tau": tau}
-    result.update(_cluster_scores(clusters, sketch, gt_edges))
+    result.update(_cluster_scores(clusters, strokes, sketch, gt_edges))
 
     # Junctions.
     edge_vertices = np.asarray(gt.edge_vertices, np.int64).reshape(-1, 2)
@@ -182,13 +190,17 @@ def evaluate_network(
     return {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in result.items()}
 
 
-def _cluster_scores(clusters: ShapeClusters, sketch: Sketch, gt_edges: list[np.ndarray]) -> dict[str, Any]:
+def _cluster_scores(clusters: ShapeClusters, strokes: PreprocessedStrokes, sketch: Sketch,
+                    gt_edges: list[np.ndarray]) -> dict[str, Any]:
     gt = sketch.ground_truth
     if gt is None:  # evaluate_network checks this first; repeated for the type checker
         raise ValueError(f"expected a sketch with ground truth, got none (sketch {sketch.sketch_id})")
+    ids = np.asarray(clusters.stroke_id, np.int64)
+    if not np.array_equal(ids, np.asarray(strokes.stroke_id, np.int64)):
+        raise ValueError(f"expected clusters of the {strokes.n_strokes} pieces of the preprocessed strokes, got "
+                         f"{len(ids)} rows with other stroke ids (sketch {sketch.sketch_id})")
     sketch_ids = np.asarray(sketch.stroke_id, np.int64)
     order = np.argsort(sketch_ids, kind="stable")
-    ids = np.asarray(clusters.stroke_id, np.int64)
     pos = np.searchsorted(sketch_ids[order], ids)
     pos = np.minimum(pos, max(len(order) - 1, 0))
     if len(ids) and (not len(order) or np.any(sketch_ids[order][pos] != ids)):
@@ -196,9 +208,12 @@ def _cluster_scores(clusters: ShapeClusters, sketch: Sketch, gt_edges: list[np.n
         raise ValueError(f"expected cluster strokes of sketch {sketch.sketch_id}, got unknown ids {missing[:5].tolist()}")
     stroke_index = order[pos] if len(ids) else np.zeros(0, np.int64)
     labels = np.asarray(sketch.label)
-    truth, predicted = [], []
+    cluster = np.asarray(clusters.cluster, np.int64)
+    length = np.asarray(strokes.length, np.float64)
+    stroke_truth, stroke_predicted, piece_truth, piece_predicted = [], [], [], []
     misclassified = without_edge = 0
-    for i, cluster in zip(stroke_index, np.asarray(clusters.cluster, np.int64)):
+    for i in np.unique(stroke_index):
+        rows = np.flatnonzero(stroke_index == i)
         if labels[i] != SHAPE:
             misclassified += 1
             continue
@@ -206,19 +221,28 @@ def _cluster_scores(clusters: ShapeClusters, sketch: Sketch, gt_edges: list[np.n
         if not len(candidates):
             without_edge += 1
             continue
-        truth.append(_covered_most(sketch.stroke(int(i)), candidates, gt_edges))
-        predicted.append(int(cluster))
-    if truth:
-        ari = float(adjusted_rand_score(truth, predicted))
-        table: dict[int, dict[int, int]] = {}
-        for t, p in zip(truth, predicted):
-            table.setdefault(p, {}).setdefault(t, 0)
-            table[p][t] += 1
-        purity = sum(max(row.values()) for row in table.values()) / len(truth)
-    else:
-        ari = purity = 0.0
-    return {"cluster_ari": ari, "cluster_purity": float(purity), "n_clustered_strokes": len(truth),
+        stroke_truth.append(_covered_most(sketch.stroke(int(i)), candidates, gt_edges))
+        stroke_predicted.append(int(cluster[rows[np.argmax(length[rows])]]))
+        for r in rows:
+            piece_truth.append(_covered_most(np.asarray(strokes.points[int(r)]), candidates, gt_edges))
+            piece_predicted.append(int(cluster[r]))
+    ari, purity = _ari_purity(stroke_truth, stroke_predicted)
+    piece_ari, piece_purity = _ari_purity(piece_truth, piece_predicted)
+    return {"cluster_ari": ari, "cluster_purity": purity, "piece_ari": piece_ari, "piece_purity": piece_purity,
+            "n_clustered_strokes": len(stroke_truth), "n_pieces": len(piece_truth),
             "n_misclassified_in_clusters": misclassified, "n_without_gt_edge": without_edge}
+
+
+def _ari_purity(truth: list[int], predicted: list[int]) -> tuple[float, float]:
+    """Adjusted Rand index and purity of *predicted* clusters against *truth* (0, 0 when empty)."""
+    if not truth:
+        return 0.0, 0.0
+    table: dict[int, dict[int, int]] = {}
+    for t, p in zip(truth, predicted):
+        table.setdefault(p, {}).setdefault(t, 0)
+        table[p][t] += 1
+    purity = sum(max(row.values()) for row in table.values()) / len(truth)
+    return float(adjusted_rand_score(truth, predicted)), float(purity)
 
 
 def _covered_most(vertices: np.ndarray, candidates: np.ndarray, gt_edges: list[np.ndarray]) -> int:

@@ -7,7 +7,8 @@ from typing import Any
 import numpy as np
 
 #: The scores averaged over sketches (see :func:`~nodes.network.evaluate_network.evaluate_network`).
-MEAN_KEYS: tuple[str, ...] = ("cluster_ari", "cluster_purity", "junction_precision", "junction_recall", "junction_f1",
+MEAN_KEYS: tuple[str, ...] = ("cluster_ari", "cluster_purity", "piece_ari", "piece_purity", "junction_precision",
+                              "junction_recall", "junction_f1",
                               "edge_precision", "edge_recall", "edge_f1", "curve_deviation")
 
 

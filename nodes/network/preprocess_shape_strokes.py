@@ -20,6 +20,14 @@ is not published in detail; the choices below are ours (each also stated where i
   the body chord (c → the vertex ``hook_length · L`` of arc further in). The candidate with the
   largest angle is the hook's corner when that angle exceeds ``hook_angle``; the vertices
   beyond it are trimmed, so the corner becomes the new endpoint.
+* **Corners** — a stroke is cut at its C0 corners into pieces, each then fitted, resampled
+  and clustered on its own (see :mod:`nodes.network._corners`): a vertex at least
+  ``corner_window`` · inkWidth (arc) from both ends whose chords over that arc on either side
+  turn by more than ``corner_angle`` is a candidate, the largest turn of each run of
+  candidates is a corner, and pieces shorter than ``min_piece`` · inkWidth lose their weaker
+  corner. The paper does not cut strokes (its filter is Fiorentino's, whose segmentation
+  does); we do because a stroke drawing two edges round their corner would otherwise be one
+  clustering element and one curve bent round the corner. ``corner_angle = π`` turns it off.
 * **Smoothing** — no separate polyline smoothing: the spline's smoothing condition does it.
   FITPACK's condition ``Σ (w_j |p_j − s(u_j)|)² ≤ s`` with ``s = m · (smoothing · inkWidth)²``
   (m kept vertices, weights 1) bounds the RMS deviation of the curve from the vertices by
@@ -27,6 +35,8 @@ is not published in detail; the choices below are ours (each also stated where i
   the deviation reaches that bound. Both end vertices get the weight
   :data:`_END_WEIGHT` · sqrt(m), which pins the curve's ends to them (within about a tenth of
   the tolerance): free ends of a smoothing spline overshoot the stroke.
+* **Long chords** — a chord longer than ``max_chord`` · inkWidth is subdivided evenly
+  before the fit (the vertices record a straight move there; the spline must not swing).
 * **Spline** — cubic, parameter u in [0, 1] by chord length. A stroke with 2 vertices becomes
   a straight segment, one with 3 the quadratic Bézier interpolating them (chord-length
   parameter of the middle vertex); both are degree-elevated to a single cubic Bézier span
@@ -55,6 +65,7 @@ from nodes.sketch.model import SHAPE, Sketch
 from nodes.tolerance import ZERO_LENGTH
 from s2s_graph.artifacts import Ragged
 
+from ._corners import corner_splits
 from .preprocessed_strokes import PreprocessedStrokes
 
 #: A hook corner lies at least this multiple of the inkWidth (chord) from its endpoint: shorter
@@ -82,7 +93,11 @@ def preprocess_shape_strokes(
     min_step: float = 0.1,
     hook_length: float = 0.1,
     hook_angle: float = np.pi / 2,
+    corner_angle: float = np.pi / 4,
+    corner_window: float = 2.0,
+    min_piece: float = 3.0,
     smoothing: float = 0.1,
+    max_chord: float = 1.0,
     spacing: float = 0.5,
     min_points: int = 10,
     max_points: int = 1000,
@@ -106,12 +121,27 @@ def preprocess_shape_strokes(
     hook_angle : float, radians
         A hook turns by more than this from the stroke's body, in (0, π]. π / 2 after the notes
         on Fiorentino et al. 2003 (a plain corner of an L-shaped stroke is not trimmed).
+    corner_angle : float, radians
+        Cut a stroke where it turns by more than this over ``corner_window`` on either side,
+        in (0, π] (π: never). Our choice: π / 4, well below the 90° corners of boxes and
+        above the turn of a curve of radius 10 cm over the window at 2 cm ink.
+    corner_window : float
+        Arc length of the chords of the corner test, × inkWidth, > 0. Our choice: 2.0 (longer
+        than the ink blob of a corner, short against an edge).
+    min_piece : float
+        Shortest piece after cutting, × inkWidth, >= 0. Our choice: 3.0.
     smoothing : float
         Allowed RMS deviation of the spline from the filtered vertices, as a multiple of the
         inkWidth (FITPACK ``s = m · (smoothing · inkWidth)²``; 0 interpolates); the ends stay
         on the end vertices. Our choice: 0.1, about the simulator's 1 mm-per-axis jitter at
         2 cm ink and far below the visible ink; on clean input the curve deviates by about
         this much (a 0.3 m semicircle: ≤ 0.14 · inkWidth).
+    max_chord : float
+        Before the fit, a chord longer than this × inkWidth gets evenly spaced vertices on it,
+        > 0. Our choice: 1.0. A fast straight stroke is recorded as a few far-apart vertices
+        followed by dense ones where the pen slows; a spline through such uneven vertices
+        overshoots by metres (seen: 0.43 m off a 1.8 m stroke), one through the straight
+        chords they record does not.
     spacing : float
         Resampling step along the spline as a multiple of the inkWidth. Our choice: 0.5, so
         consecutive points lie well within the 1.5 · inkWidth matching radius of the paper's
@@ -124,7 +154,8 @@ def preprocess_shape_strokes(
     Returns
     -------
     PreprocessedStrokes
-        One row per kept Shape stroke in the sketch's stroke order: points (k_i, 3) metres,
+        One row per kept piece of a Shape stroke (a stroke without corners is one piece),
+        in the sketch's stroke order, pieces in drawing order: points (k_i, 3) metres,
         unit tangents (k_i, 3), arc length (metres) of the fitted curve, knots and control
         points of its cubic B-spline, inkWidth and canvas id (−1 without canvases). Shape
         strokes with fewer than 2 distinct vertices after filtering are listed in ``dropped``.
@@ -137,6 +168,9 @@ def preprocess_shape_strokes(
         sketch's.
     """
     _check_parameters(min_step, hook_length, hook_angle, smoothing, spacing, min_points, max_points)
+    _check_corner_parameters(corner_angle, corner_window, min_piece)
+    if not (_real(max_chord) and max_chord > 0):
+        raise ValueError(f"expected max_chord > 0, got {max_chord!r}")
     offsets, positions, width, times = _check_inputs(sketch, types)
     stroke_ids = np.asarray(sketch.stroke_id, dtype=np.int64)
     canvas = None if sketch.canvas_id is None else np.asarray(sketch.canvas_id, dtype=np.int64)
@@ -158,34 +192,43 @@ def preprocess_shape_strokes(
         p, owner = p[keep], owner[keep]
 
     bounds = np.searchsorted(owner, np.arange(len(shape) + 1))
-    kept, dropped = [], []
+    cuts = corner_splits(p, owner, len(shape), corner_window * width[shape], corner_angle,
+                         min_piece * width[shape]) if corner_angle < np.pi \
+        else [np.zeros(0, np.int64)] * len(shape)
+    kept, piece_of, dropped = [], [], []
     points, tangents, knots, coefficients, lengths = [], [], [], [], []
     for r, i in enumerate(shape):
-        vertices = p[bounds[r] : bounds[r + 1]]
-        if len(vertices) < 2:
+        if bounds[r + 1] - bounds[r] < 2:
             dropped.append(f"stroke {int(stroke_ids[i])}: fewer than 2 distinct vertices after filtering "
-                           f"({int(counts[r])} recorded, {len(vertices)} left)")
+                           f"({int(counts[r])} recorded, {bounds[r + 1] - bounds[r]} left)")
             continue
-        fit = _fit_spline(vertices, smoothing * width[i])
-        if isinstance(fit, str):
-            dropped.append(f"stroke {int(stroke_ids[i])}: {fit}")
-            continue
-        knot, coefficient = fit
-        sampled = _resample(knot, coefficient, width[i] * spacing, min_points, max_points)
-        if sampled is None:
-            dropped.append(f"stroke {int(stroke_ids[i])}: fitted curve of zero length")
-            continue
-        kept.append(i)
-        points.append(sampled[0])
-        tangents.append(sampled[1])
-        lengths.append(sampled[2])
-        knots.append(knot)
-        coefficients.append(coefficient)
+        ends = np.concatenate([[bounds[r]], cuts[r], [bounds[r + 1] - 1]])
+        for k in range(len(ends) - 1):
+            # Consecutive pieces share their corner vertex.
+            vertices = p[ends[k] : ends[k + 1] + 1]
+            where = f"stroke {int(stroke_ids[i])}" + (f" piece {k}" if len(ends) > 2 else "")
+            fit = _fit_spline(_densify(vertices, max_chord * width[i]), smoothing * width[i])
+            if isinstance(fit, str):
+                dropped.append(f"{where}: {fit}")
+                continue
+            knot, coefficient = fit
+            sampled = _resample(knot, coefficient, width[i] * spacing, min_points, max_points)
+            if sampled is None:
+                dropped.append(f"{where}: fitted curve of zero length")
+                continue
+            kept.append(i)
+            piece_of.append(k)
+            points.append(sampled[0])
+            tangents.append(sampled[1])
+            lengths.append(sampled[2])
+            knots.append(knot)
+            coefficients.append(coefficient)
 
     kept = np.asarray(kept, dtype=np.int64)
     return PreprocessedStrokes(
         stroke_id=stroke_ids[kept].copy(),
         stroke_index=kept,
+        piece=np.asarray(piece_of, dtype=np.int64),
         width=width[kept].copy(),
         length=np.asarray(lengths, dtype=np.float64),
         points=_ragged(points, (3,)),
@@ -317,6 +360,18 @@ def _segmented_cumsum(d: np.ndarray, first: np.ndarray) -> np.ndarray:
 # --------------------------------------------------------------------------- spline
 
 
+def _densify(vertices: np.ndarray, max_chord: float) -> np.ndarray:
+    """(k', 3) the vertices with evenly spaced points inserted on every chord longer than *max_chord*."""
+    step = np.linalg.norm(np.diff(vertices, axis=0), axis=1)
+    parts = np.maximum(np.ceil(step / max_chord), 1).astype(np.int64)
+    if np.all(parts == 1):
+        return vertices
+    segment = np.repeat(np.arange(len(step)), parts)
+    t = (np.arange(parts.sum()) - np.repeat(np.cumsum(parts) - parts, parts)) / np.repeat(parts, parts)
+    inner = vertices[segment] + t[:, None] * (vertices[segment + 1] - vertices[segment])
+    return np.concatenate([inner, vertices[-1:]])
+
+
 def _fit_spline(vertices: np.ndarray, tolerance: float) -> tuple[np.ndarray, np.ndarray] | str:
     """(knots (n,), control points (n − 4, 3)) of a cubic B-spline, u in [0, 1] by chord length.
 
@@ -403,6 +458,15 @@ def _check_parameters(min_step: float, hook_length: float, hook_angle: float, sm
         raise ValueError(f"expected min_points an integer >= 2, got {min_points!r}")
     if not (_integer(max_points) and max_points >= min_points):
         raise ValueError(f"expected max_points an integer >= min_points ({min_points}), got {max_points!r}")
+
+
+def _check_corner_parameters(corner_angle: float, corner_window: float, min_piece: float) -> None:
+    if not (_real(corner_angle) and 0 < corner_angle <= np.pi):
+        raise ValueError(f"expected corner_angle in (0, pi] radians, got {corner_angle!r}")
+    if not (_real(corner_window) and corner_window > 0):
+        raise ValueError(f"expected corner_window > 0, got {corner_window!r}")
+    if not (_real(min_piece) and min_piece >= 0):
+        raise ValueError(f"expected min_piece >= 0, got {min_piece!r}")
 
 
 def _check_inputs(sketch: Sketch, types: StrokeTypes

@@ -1,4 +1,4 @@
-"""Shape strokes ready for clustering: filtered, fitted with cubic B-splines, resampled."""
+"""Shape strokes ready for clustering: filtered, cut at corners, fitted with cubic B-splines, resampled."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -10,20 +10,25 @@ from s2s_graph.artifacts import Ragged
 
 @dataclass(frozen=True, eq=False)
 class PreprocessedStrokes:
-    """The strokes classified Shape, each as points sampled on its fitted cubic B-spline.
+    """The strokes classified Shape, as pieces (a stroke cut at its corners) sampled on cubic B-splines.
+
+    Each row is one piece; a stroke without corners is one piece. The clustering, and every
+    row-wise array below, works on pieces; ``stroke_id`` repeats over a stroke's pieces.
 
     Attributes
     ----------
     stroke_id : (m,) int64
-        Ids (in the sketch) of the strokes kept, in the sketch's stroke order.
+        Ids (in the sketch) of the strokes of the pieces, in the sketch's stroke order.
     stroke_index : (m,) int64
         Their rows in the sketch's stroke order (index into ``Sketch.offsets``).
+    piece : (m,) int64
+        Index of the piece in its stroke (0, 1, … in drawing order).
     width : (m,) float64, metres
-        inkWidth of each stroke.
+        inkWidth of each piece's stroke.
     length : (m,) float64, metres
         Arc length of each fitted curve.
     points : Ragged of (k_i, 3) float64, metres
-        Points resampled on each stroke's B-spline (k_i >= 2).
+        Points resampled on each piece's B-spline (k_i >= 2).
     tangents : Ragged of (k_i, 3) float64
         Unit tangents of the spline at those points.
     knots : Ragged of (n_i,) float64
@@ -33,12 +38,13 @@ class PreprocessedStrokes:
     canvas_id : (m,) int64
         Parent canvas of each stroke, −1 when the source records none.
     dropped : tuple of str
-        One ``"stroke <id>: reason"`` line per Shape stroke left out (e.g. fewer than 2
+        One ``"stroke <id>[ piece <k>]: reason"`` line per Shape stroke (or piece) left out (e.g. fewer than 2
         distinct vertices after filtering).
     """
 
     stroke_id: np.ndarray
     stroke_index: np.ndarray
+    piece: np.ndarray
     width: np.ndarray
     length: np.ndarray
     points: Ragged
@@ -50,7 +56,7 @@ class PreprocessedStrokes:
 
     def __post_init__(self) -> None:
         m = len(self.stroke_id)
-        for name in ("stroke_index", "width", "length", "canvas_id"):
+        for name in ("stroke_index", "piece", "width", "length", "canvas_id"):
             if np.shape(getattr(self, name)) != (m,):
                 raise ValueError(f"expected {name} of shape ({m},), got {np.shape(getattr(self, name))}")
         for name in ("points", "tangents", "knots", "coefficients"):
@@ -61,4 +67,5 @@ class PreprocessedStrokes:
 
     @property
     def n_strokes(self) -> int:
+        """Number of rows: pieces (the number of strokes when none was cut)."""
         return int(len(self.stroke_id))

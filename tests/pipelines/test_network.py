@@ -38,4 +38,8 @@ def test_network_curves_pass_through_their_nodes(built):
         np.testing.assert_allclose(ends, network.node_positions[network.curve_nodes[c]], atol=1e-9)
     strokes = artifact(store, record, "P09_04", "shape_strokes")
     types = artifact(store, record, "P09_04", "stroke_types")
-    assert strokes.n_strokes + len(strokes.dropped) == int(types.predicted.sum())
+    # every Shape stroke is there (as one or more pieces) or listed as dropped
+    shape_ids = set(np.asarray(types.stroke_id)[np.asarray(types.predicted) == 1].tolist())
+    dropped_ids = {int(line.split()[1].rstrip(":")) for line in strokes.dropped}
+    assert set(np.asarray(strokes.stroke_id).tolist()) | dropped_ids == shape_ids
+    assert strokes.n_strokes > len(shape_ids) - len(dropped_ids)  # some strokes were cut at corners

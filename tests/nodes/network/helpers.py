@@ -33,6 +33,7 @@ def make_strokes(
     return PreprocessedStrokes(
         stroke_id=np.arange(first_id, first_id + m, dtype=np.int64),
         stroke_index=np.arange(m, dtype=np.int64),
+        piece=np.zeros(m, dtype=np.int64),
         width=np.full(m, width),
         length=np.array([np.linalg.norm(np.diff(p, axis=0), axis=1).sum() for p in points]),
         points=Ragged.from_list(points, dtype=np.float64, width=(3,)),

@@ -132,15 +132,26 @@ def _knee_sketch() -> PreprocessedStrokes:
 
 
 def test_eps_from_the_knee_separates_the_crossingmake_strokes():
-    result = cluster_shape_strokes(_knee_sketch())
+    result = cluster_shape_strokes(_knee_sketch(), min_sequence=2)
     assert result.eps_source == "knee"
     assert 1e-6 < result.eps < 0.05
     assert result.n_clusters == 8 + 4
     assert [len(result.members(k)) for k in range(result.n_clusters)].count(2) == 8
     # the given eps overrides the knee; a large one merges the crossing strokes too
-    given = cluster_shape_strokes(_knee_sketch(), eps=0.6)
+    given = cluster_shape_strokes(_knee_sketch(), eps=0.6, min_sequence=2)
     assert (given.eps, given.eps_source) == (0.6, "given")
     assert given.n_clusters == 8
+
+
+def test_strokes_continuing_each_other_through_a_vertex_need_a_long_matching_sequence():
+    # Two collinear edges drawn twice each; the strokes of the two edges overlap by one width
+    # at the vertex between them: scored as one edge only when a 2-point run counts.
+    polylines = [_segment([0, 0, 0], [0.2 + W, 0, 0]), _segment([0.2 - W, 0.2 * W, 0], [0.4, 0.2 * W, 0]),
+                 _segment([0, 0.3 * W, 0], [0.2 + W, 0.3 * W, 0]), _segment([0.2 - W, 0.5 * W, 0], [0.4, 0.5 * W, 0])]
+    default = cluster_shape_strokes(make_strokes(polylines), eps=0.1)
+    assert default.n_clusters == 2
+    assert default.cluster[0] == default.cluster[2] != default.cluster[1] == default.cluster[3]
+    assert cluster_shape_strokes(make_strokes(polylines), eps=0.1, min_sequence=2).n_clusters == 1
 
 
 def test_eps_fallback_for_short_or_flat_curves():
@@ -219,7 +230,7 @@ def test_invalid_parameters(kwargs, match):
 def test_invalid_widths():
     strokes = make_strokes([_segment([0, 0, 0], [0.1, 0, 0])], width=W)
     bad = PreprocessedStrokes(
-        stroke_id=strokes.stroke_id, stroke_index=strokes.stroke_index, width=np.array([0.0]),
+        stroke_id=strokes.stroke_id, stroke_index=strokes.stroke_index, piece=strokes.piece, width=np.array([0.0]),
         length=strokes.length, points=strokes.points, tangents=strokes.tangents, knots=strokes.knots,
         coefficients=strokes.coefficients, canvas_id=strokes.canvas_id,
     )

@@ -246,6 +246,8 @@ def test_deterministic_and_inputs_untouched():
         ({"emst_radius_scale": 0.0}, r"expected emst_radius_scale > 0, got 0.0"),
         ({"branch_reach_scale": -0.1}, r"expected branch_reach_scale >= 0, got -0.1"),
         ({"mls_reach_scale": 0.5}, r"expected mls_reach_scale >= 1, got 0.5"),
+        ({"parameter_corrections": -1}, r"expected integer parameter_corrections >= 0, got -1"),
+        ({"parameter_corrections": 1.5}, r"expected integer parameter_corrections >= 0, got 1.5"),
     ],
 )
 def test_invalid_parameters(kwargs, match):
@@ -276,3 +278,32 @@ def test_unmerged_parallel_strands_are_not_a_junction():
     assert curves.n_curves == 1
     assert _off_x_axis(_sample(curves, 0)).max() < 1.0 * W
     assert consolidate_clusters(strokes, clusters, branch_reach_scale=0.0).n_curves > 1  # paper's test alone
+
+
+def _wavy_strands(gap: float, seed: int = 3):
+    """Three 1 m strokes along x, their centre lines ``gap`` apart in y, each with a slow
+    sideways wave of 0.4 W (out of phase) and 0.05 W jitter, drawn in alternating directions."""
+    rng = np.random.default_rng(seed)
+    x = np.linspace(0.0, 1.0, 400)
+    polylines = []
+    for k, phase in enumerate((0.0, 2.0, 4.0)):
+        y = (k - 1) * gap + 0.4 * W * np.sin(2 * np.pi * x / 0.6 + phase)
+        p = _jittered(np.column_stack([x, y, np.zeros_like(x)]), rng, 0.05 * W)
+        polylines.append(p if k % 2 == 0 else p[::-1])
+    strokes = make_strokes(polylines)
+    return strokes, make_clusters(strokes, [0, 0, 0])
+
+
+@pytest.mark.parametrize("gap", [0.3 * W, 0.5 * W])
+def test_strands_left_apart_by_thinning_give_one_curve_along_the_whole_edge(gap):
+    # Ordered by the tree path alone, the points of strands thinning leaves apart fold back;
+    # fitted on chord-length parameters they give a curve that stops short or loops.
+    strokes, clusters = _wavy_strands(gap)
+    curves = consolidate_clusters(strokes, clusters)
+    assert curves.n_curves == 1
+    curve = _sample(curves, 0, 2000)
+    ends = np.sort(curve[[0, -1], 0])
+    assert ends[0] < 0.5 * W and ends[1] > 1.0 - 0.5 * W
+    length = np.linalg.norm(np.diff(curve, axis=0), axis=1).sum()
+    assert length == pytest.approx(1.0, abs=0.01)
+    assert np.abs(curve[:, 1]).max() < gap + 0.5 * W

@@ -7,6 +7,7 @@ from scipy.interpolate import make_lsq_spline
 
 from nodes.network.curve_network import FREE_END, JUNCTION, CurveNetwork
 from nodes.network.evaluate_network import evaluate_network
+from nodes.network.preprocessed_strokes import PreprocessedStrokes
 from nodes.network.shape_clusters import ShapeClusters
 from nodes.sketch.model import NOISE, SCRIBBLE, SHAPE, GroundTruth, Sketch
 from s2s_graph.artifacts import Ragged
@@ -89,6 +90,38 @@ def _clusters(stroke_ids, labels) -> ShapeClusters:
     )
 
 
+def _pieces(clusters: ShapeClusters, sketch: Sketch, cuts: dict[int, list[int]] | None = None) -> PreprocessedStrokes:
+    """One row per row of *clusters*: the stroke's vertices, or the pieces of the stroke cut at
+    the vertex indices ``cuts[stroke id]`` (its rows in *clusters* consecutive, in piece order)."""
+    ids = np.asarray(clusters.stroke_id, np.int64)
+    rows, piece, seen = [], [], {}
+    for sid in ids:
+        found = np.flatnonzero(sketch.stroke_id == sid)
+        vertices = sketch.stroke(int(found[0])) if len(found) else np.zeros((2, 3))  # unknown ids stay
+        ends = [0, *(cuts or {}).get(int(sid), []), len(vertices) - 1]
+        k = seen.get(int(sid), 0)
+        seen[int(sid)] = k + 1
+        rows.append(vertices[ends[k]: ends[k + 1] + 1])
+        piece.append(k)
+    m = len(ids)
+    index = np.array([int(np.flatnonzero(sketch.stroke_id == sid)[0]) if sid in sketch.stroke_id else -1
+                      for sid in ids], np.int64)
+    return PreprocessedStrokes(
+        stroke_id=ids, stroke_index=index, piece=np.asarray(piece, np.int64), width=np.full(m, W),
+        length=np.array([np.linalg.norm(np.diff(r, axis=0), axis=1).sum() for r in rows]),
+        points=Ragged.from_list(rows, dtype=np.float64, width=(3,)),
+        tangents=Ragged.from_list(rows, dtype=np.float64, width=(3,)),
+        knots=Ragged.from_list([np.zeros(8)] * m, dtype=np.float64),
+        coefficients=Ragged.from_list([np.zeros((4, 3))] * m, dtype=np.float64, width=(3,)),
+        canvas_id=np.full(m, -1, np.int64),
+    )
+
+
+def _evaluate(network: CurveNetwork, clusters: ShapeClusters, sketch: Sketch, **kwargs):
+    """evaluate_network with one piece per clustered stroke."""
+    return evaluate_network(network, clusters, _pieces(clusters, sketch), sketch, **kwargs)
+
+
 def _good_clusters() -> ShapeClusters:
     """Strokes 0..7 by edge, 10 with edge 0, 11 with edge 1."""
     return _clusters([100 + i for i in range(8)] + [110, 111], [0, 0, 1, 1, 2, 2, 3, 3, 0, 1])
@@ -117,7 +150,7 @@ def _square_network(nodes=SQUARE, curves=SQUARE_EDGES) -> CurveNetwork:
 
 
 def test_perfect_network_scores_one():
-    r = evaluate_network(_square_network(), _good_clusters(), _square_sketch())
+    r = _evaluate(_square_network(), _good_clusters(), _square_sketch())
     assert r["tau"] == pytest.approx(2 * W)
     assert (r["n_gt_vertices"], r["n_gt_edges"], r["n_nodes"], r["n_curves"], r["n_chains"]) == (4, 4, 4, 4, 4)
     for key in ("junction_precision", "junction_recall", "junction_f1", "edge_precision", "edge_recall", "edge_f1",
@@ -130,12 +163,12 @@ def test_perfect_network_scores_one():
 
 
 def test_result_is_json_like():
-    r = evaluate_network(_square_network(), _good_clusters(), _square_sketch())
+    r = _evaluate(_square_network(), _good_clusters(), _square_sketch())
     assert all(type(v) in (int, float) for v in r.values()), {k: type(v) for k, v in r.items()}
 
 
 def test_missing_curve_lowers_edge_recall():
-    r = evaluate_network(_square_network(curves=SQUARE_EDGES[:3]), _good_clusters(), _square_sketch())
+    r = _evaluate(_square_network(curves=SQUARE_EDGES[:3]), _good_clusters(), _square_sketch())
     assert r["edge_recall"] == pytest.approx(3 / 4)
     assert r["edge_precision"] == pytest.approx(1.0)
     assert r["edge_f1"] == pytest.approx(2 * 0.75 / 1.75)
@@ -145,7 +178,7 @@ def test_missing_curve_lowers_edge_recall():
 def test_displaced_node_is_unmatched_and_its_edges_not_found():
     nodes = SQUARE.copy()
     nodes[2] += [0.05, 0.05, 0]  # > τ = 0.02
-    r = evaluate_network(_square_network(nodes=nodes), _good_clusters(), _square_sketch())
+    r = _evaluate(_square_network(nodes=nodes), _good_clusters(), _square_sketch())
     assert r["junction_recall"] == pytest.approx(3 / 4)
     assert r["junction_precision"] == pytest.approx(3 / 4)
     assert r["n_found_edges"] == 2  # edges 1 and 2 end at the displaced node
@@ -155,7 +188,7 @@ def test_displaced_node_is_unmatched_and_its_edges_not_found():
 def test_node_displaced_within_tau_still_matches():
     nodes = SQUARE.copy()
     nodes[2] += [0.01, 0.0, 0]  # < τ
-    r = evaluate_network(_square_network(nodes=nodes), _good_clusters(), _square_sketch())
+    r = _evaluate(_square_network(nodes=nodes), _good_clusters(), _square_sketch())
     assert r["junction_f1"] == pytest.approx(1.0)
     assert r["edge_f1"] == pytest.approx(1.0)
 
@@ -163,7 +196,7 @@ def test_node_displaced_within_tau_still_matches():
 def test_edge_drawn_as_two_curves_through_degree_two_node_is_found():
     nodes = np.vstack([SQUARE, [[0.5, 0.0, 0.0]]])
     curves = np.array([[0, 4], [4, 1], [1, 2], [2, 3], [3, 0]])
-    r = evaluate_network(_square_network(nodes=nodes, curves=curves), _good_clusters(), _square_sketch())
+    r = _evaluate(_square_network(nodes=nodes, curves=curves), _good_clusters(), _square_sketch())
     assert r["n_chains"] == 4
     assert r["edge_recall"] == pytest.approx(1.0)
     assert r["edge_precision"] == pytest.approx(1.0)
@@ -174,13 +207,13 @@ def test_edge_drawn_as_two_curves_through_degree_two_node_is_found():
 def test_chain_with_reversed_curve_is_found():
     nodes = np.vstack([SQUARE, [[0.5, 0.0, 0.0]]])
     curves = np.array([[0, 4], [1, 4], [2, 1], [2, 3], [0, 3]])  # mixed directions
-    r = evaluate_network(_square_network(nodes=nodes, curves=curves), _good_clusters(), _square_sketch())
+    r = _evaluate(_square_network(nodes=nodes, curves=curves), _good_clusters(), _square_sketch())
     assert r["edge_f1"] == pytest.approx(1.0)
 
 
 def test_duplicate_curve_counts_once():
     curves = np.vstack([SQUARE_EDGES, [[0, 1]]])
-    r = evaluate_network(_square_network(curves=curves), _good_clusters(), _square_sketch())
+    r = _evaluate(_square_network(curves=curves), _good_clusters(), _square_sketch())
     assert r["n_chains"] == 5
     assert r["edge_recall"] == pytest.approx(1.0)
     assert r["edge_precision"] == pytest.approx(4 / 5)
@@ -188,14 +221,14 @@ def test_duplicate_curve_counts_once():
 
 def test_curve_offset_by_fraction_of_width():
     offset = 0.3 * W  # out of the square's plane: exactly 0.3 W from the nearest edge everywhere
-    r = evaluate_network(_square_network(nodes=SQUARE + [0, 0, offset]), _good_clusters(), _square_sketch())
+    r = _evaluate(_square_network(nodes=SQUARE + [0, 0, offset]), _good_clusters(), _square_sketch())
     assert r["curve_deviation"] == pytest.approx(0.3, rel=1e-6)
     assert r["curve_deviation_max"] == pytest.approx(0.3, rel=1e-6)
     assert r["edge_f1"] == pytest.approx(1.0)  # 0.3 W < τ
 
 
 def test_curve_offset_beyond_tau_is_not_found():
-    r = evaluate_network(_square_network(nodes=SQUARE + [0, 0, 3 * W]), _good_clusters(), _square_sketch())
+    r = _evaluate(_square_network(nodes=SQUARE + [0, 0, 3 * W]), _good_clusters(), _square_sketch())
     assert r["curve_deviation"] == pytest.approx(3.0, rel=1e-6)
     assert r["junction_f1"] == 0.0
     assert r["edge_f1"] == 0.0
@@ -208,7 +241,7 @@ def test_curved_away_curve_fails_deviation_although_ends_match():
     control[0][1:3, 1] -= 0.13
     net = CurveNetwork(net.node_positions, net.node_kind, net.curve_nodes, net.knots,
                        Ragged.from_list(control, dtype=np.float64, width=(3,)), net.width, net.strokes)
-    r = evaluate_network(net, _good_clusters(), _square_sketch())
+    r = _evaluate(net, _good_clusters(), _square_sketch())
     assert r["n_found_edges"] == 3
     assert r["curve_deviation_max"] > 2.0
 
@@ -219,7 +252,7 @@ def test_free_ends_count_as_nodes_and_match_degree_one_vertices():
     sketch = _sketch([_line(SQUARE[a], SQUARE[b]) for a, b in edges], [SHAPE] * 3, [[0], [1], [2]], edge_vertices=edges)
     net = _square_network(curves=edges)
     assert list(net.node_kind) == [FREE_END, JUNCTION, JUNCTION, FREE_END]
-    r = evaluate_network(net, _clusters([100, 101, 102], [0, 1, 2]), sketch)
+    r = _evaluate(net, _clusters([100, 101, 102], [0, 1, 2]), sketch)
     assert r["n_gt_vertices"] == 4
     assert r["junction_f1"] == pytest.approx(1.0)
     assert r["edge_f1"] == pytest.approx(1.0)
@@ -228,7 +261,7 @@ def test_free_ends_count_as_nodes_and_match_degree_one_vertices():
 def test_isolated_gt_vertex_is_not_counted():
     vertices = np.vstack([SQUARE, [[5.0, 5.0, 5.0]]])
     sketch = _sketch([_line(SQUARE[0], SQUARE[1])], [SHAPE], [[0]], vertices=vertices)
-    r = evaluate_network(_square_network(), _clusters([100], [0]), sketch)
+    r = _evaluate(_square_network(), _clusters([100], [0]), sketch)
     assert r["n_gt_vertices"] == 4
 
 
@@ -245,7 +278,7 @@ def test_closed_edge_matched_by_closed_curve():
     )
     sketch = _sketch([circle], [SHAPE], [[0]], vertices=circle[:1], edge_vertices=np.array([[0, 0]]),
                      polylines=[circle])
-    r = evaluate_network(net, _clusters([100], [0]), sketch)
+    r = _evaluate(net, _clusters([100], [0]), sketch)
     assert (r["n_gt_vertices"], r["n_chains"]) == (1, 1)
     assert r["junction_f1"] == pytest.approx(1.0)
     assert r["edge_f1"] == pytest.approx(1.0)
@@ -256,7 +289,7 @@ def test_empty_network_gives_zeros():
     empty = CurveNetwork(np.zeros((0, 3)), np.zeros(0, np.int8), np.zeros((0, 2), np.int64),
                          Ragged.from_list([], dtype=np.float64), Ragged.from_list([], dtype=np.float64, width=(3,)),
                          np.zeros(0), Ragged.from_list([], dtype=np.int64))
-    r = evaluate_network(empty, _clusters([], []), _square_sketch())
+    r = _evaluate(empty, _clusters([], []), _square_sketch())
     assert (r["n_nodes"], r["n_curves"], r["n_chains"], r["n_gt_edges"], r["n_gt_vertices"]) == (0, 0, 0, 4, 4)
     for key in ("junction_precision", "junction_recall", "junction_f1", "edge_precision", "edge_recall", "edge_f1",
                 "cluster_ari", "cluster_purity", "curve_deviation", "curve_deviation_max"):
@@ -264,7 +297,7 @@ def test_empty_network_gives_zeros():
 
 
 def test_perfect_clusters():
-    r = evaluate_network(_square_network(), _good_clusters(), _square_sketch())
+    r = _evaluate(_square_network(), _good_clusters(), _square_sketch())
     assert r["cluster_ari"] == pytest.approx(1.0)
     assert r["cluster_purity"] == pytest.approx(1.0)
 
@@ -272,7 +305,7 @@ def test_perfect_clusters():
 def test_merged_clusters_lower_ari_and_purity():
     # Edges 0 and 1 (strokes 0..3, 10, 11) in one cluster.
     clusters = _clusters([100 + i for i in range(8)] + [110, 111], [0, 0, 0, 0, 1, 1, 2, 2, 0, 0])
-    r = evaluate_network(_square_network(), clusters, _square_sketch())
+    r = _evaluate(_square_network(), clusters, _square_sketch())
     assert r["cluster_ari"] < 1.0
     assert r["cluster_purity"] == pytest.approx(7 / 10)
 
@@ -281,16 +314,41 @@ def test_stroke_over_two_edges_counts_for_the_edge_it_covers_most():
     # Swapping strokes 10 and 11 between their edges' clusters breaks the partition only if
     # they count for the edges they cover most (10: edge 0 listed second; 11: edge 1 listed second).
     swapped = _clusters([100 + i for i in range(8)] + [110, 111], [0, 0, 1, 1, 2, 2, 3, 3, 1, 0])
-    r = evaluate_network(_square_network(), swapped, _square_sketch())
+    r = _evaluate(_square_network(), swapped, _square_sketch())
     assert r["cluster_ari"] < 1.0
     assert r["cluster_purity"] == pytest.approx(8 / 10)
     alone = _clusters([110, 111, 100, 102], [0, 1, 0, 1])
-    assert evaluate_network(_square_network(), alone, _square_sketch())["cluster_ari"] == pytest.approx(1.0)
+    assert _evaluate(_square_network(), alone, _square_sketch())["cluster_ari"] == pytest.approx(1.0)
+
+
+def test_pieces_of_a_cut_stroke_count_for_their_own_edges():
+    # Stroke 10 cut at its corner (vertex 17: the end of its part on edge 0) into a piece on
+    # edge 0 and one on edge 1; the stroke counts with its longest piece's cluster.
+    sketch = _square_sketch()
+    ids = [100 + i for i in range(8)] + [110, 110]
+    right = _clusters(ids, [0, 0, 1, 1, 2, 2, 3, 3, 0, 1])
+    r = evaluate_network(_square_network(), right, _pieces(right, sketch, {110: [17]}), sketch)
+    assert (r["n_pieces"], r["n_clustered_strokes"]) == (10, 9)
+    assert r["piece_ari"] == pytest.approx(1.0)
+    assert r["cluster_ari"] == pytest.approx(1.0)
+    wrong = _clusters(ids, [0, 0, 1, 1, 2, 2, 3, 3, 0, 0])  # the short piece with edge 0
+    r = evaluate_network(_square_network(), wrong, _pieces(wrong, sketch, {110: [17]}), sketch)
+    assert r["piece_ari"] < 1.0
+    assert r["piece_purity"] == pytest.approx(9 / 10)
+    assert r["cluster_ari"] == pytest.approx(1.0)
+
+
+def test_clusters_of_other_pieces_are_rejected():
+    sketch = _square_sketch()
+    clusters = _good_clusters()
+    other = _pieces(_clusters([100, 101], [0, 0]), sketch)
+    with pytest.raises(ValueError, match="expected clusters of the 2 pieces"):
+        evaluate_network(_square_network(), clusters, other, sketch)
 
 
 def test_misclassified_strokes_are_excluded_and_counted():
     clusters = _clusters([100 + i for i in range(10)] + [110, 111], [0, 0, 1, 1, 2, 2, 3, 3, 1, 2, 0, 1])
-    r = evaluate_network(_square_network(), clusters, _square_sketch())
+    r = _evaluate(_square_network(), clusters, _square_sketch())
     assert r["n_misclassified_in_clusters"] == 2  # the scribble and the noise stroke
     assert r["n_clustered_strokes"] == 10
     assert r["cluster_ari"] == pytest.approx(1.0)
@@ -303,12 +361,12 @@ def test_deterministic_and_independent_of_numbering():
     nodes = np.vstack([nodes, [[0.5, 0.0, 0.0]]])
     curves = np.array([[0, 4], [4, 1], [1, 2], [2, 3], [3, 0], [0, 1]])
     sketch, clusters = _square_sketch(), _good_clusters()
-    first = evaluate_network(_square_network(nodes=nodes, curves=curves), clusters, sketch)
-    assert evaluate_network(_square_network(nodes=nodes, curves=curves), clusters, sketch) == first
+    first = _evaluate(_square_network(nodes=nodes, curves=curves), clusters, sketch)
+    assert _evaluate(_square_network(nodes=nodes, curves=curves), clusters, sketch) == first
     perm = np.array([3, 0, 4, 2, 1])  # new node i is old node perm[i]
     inverse = np.argsort(perm)
     shuffled = _square_network(nodes=nodes[perm], curves=inverse[curves][::-1])
-    again = evaluate_network(shuffled, clusters, sketch)
+    again = _evaluate(shuffled, clusters, sketch)
     assert again.keys() == first.keys()
     for key in first:
         assert again[key] == pytest.approx(first[key]), key
@@ -316,7 +374,7 @@ def test_deterministic_and_independent_of_numbering():
 
 def test_sketch_without_ground_truth_raises():
     with pytest.raises(ValueError, match=r"expected a sketch with ground truth, got none \(sketch sq\)"):
-        evaluate_network(_square_network(), _good_clusters(), _square_sketch(gt=False))
+        _evaluate(_square_network(), _good_clusters(), _square_sketch(gt=False))
 
 
 @pytest.mark.parametrize(("kwargs", "match"), [
@@ -327,24 +385,24 @@ def test_sketch_without_ground_truth_raises():
 ])
 def test_invalid_parameters_raise(kwargs, match):
     with pytest.raises(ValueError, match=match):
-        evaluate_network(_square_network(), _good_clusters(), _square_sketch(), **kwargs)
+        _evaluate(_square_network(), _good_clusters(), _square_sketch(), **kwargs)
 
 
 def test_unknown_cluster_stroke_raises():
     with pytest.raises(ValueError, match=r"unknown ids \[7\]"):
-        evaluate_network(_square_network(), _clusters([100, 7], [0, 1]), _square_sketch())
+        _evaluate(_square_network(), _clusters([100, 7], [0, 1]), _square_sketch())
 
 
 def test_non_positive_curve_width_raises():
     with pytest.raises(ValueError, match="positive finite curve widths"):
-        evaluate_network(_network(SQUARE, SQUARE_EDGES, width=0.0), _good_clusters(), _square_sketch())
+        _evaluate(_network(SQUARE, SQUARE_EDGES, width=0.0), _good_clusters(), _square_sketch())
 
 
 def test_unlabelled_sketch_raises():
     sketch = _square_sketch()
     unlabelled = Sketch(**{**sketch.__dict__, "label": None})
     with pytest.raises(ValueError, match="expected a labelled sketch"):
-        evaluate_network(_square_network(), _good_clusters(), unlabelled)
+        _evaluate(_square_network(), _good_clusters(), unlabelled)
 
 
 def test_polyline_index_is_exact():

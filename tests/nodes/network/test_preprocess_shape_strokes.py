@@ -8,6 +8,7 @@ import pytest
 from scipy.interpolate import BSpline
 
 from nodes.classify.stroke_types import StrokeTypes
+from nodes.network._matching import distance_to_polyline
 from nodes.network.preprocess_shape_strokes import preprocess_shape_strokes
 from nodes.network.preprocessed_strokes import PreprocessedStrokes
 from nodes.sketch.model import Sketch
@@ -200,6 +201,51 @@ def test_two_vertex_stroke_is_a_straight_cubic():
     np.testing.assert_allclose(out.length, [0.5], rtol=1e-9)
 
 
+def test_a_fast_straight_move_then_a_slow_turn_does_not_swing():
+    # One 1 m chord (a fast move recorded by its two ends), then 20 dense vertices round a
+    # corner: the spline follows the recorded chord, within the smoothing tolerance.
+    turn = np.array([[1.0 + 0.05 * np.sin(a), 0.05 * (1 - np.cos(a)), 0.0] for a in np.linspace(0, np.pi / 2, 21)])
+    vertices = np.concatenate([[[0.0, 0.0, 0.0]], turn])
+    out = run([vertices], corner_angle=np.pi)
+    spline = BSpline(out.knots[0], out.coefficients[0], 3)
+    samples = spline(np.linspace(0.0, 1.0, 400))
+    assert distance_to_polyline(samples, vertices).max() < 0.5 * W
+    swung = run([vertices], corner_angle=np.pi, max_chord=1e3)  # without subdivision it swings
+    samples = BSpline(swung.knots[0], swung.coefficients[0], 3)(np.linspace(0.0, 1.0, 400))
+    assert distance_to_polyline(samples, vertices).max() > 2 * W
+
+
+def test_a_stroke_round_two_corners_is_cut_into_three_pieces():
+    # A U: three edges of a 0.3 m square in one stroke, corners of 90 degrees.
+    u = np.concatenate([line([0, 0.3, 0], [0, 0, 0], 31), line([0, 0, 0], [0.3, 0, 0], 31)[1:],
+                        line([0.3, 0, 0], [0.3, 0.3, 0], 31)[1:]])
+    out = run([u])
+    assert out.stroke_id.tolist() == [0, 0, 0]
+    assert out.piece.tolist() == [0, 1, 2]
+    np.testing.assert_allclose(out.length, [0.3, 0.3, 0.3], atol=0.01)
+    # consecutive pieces share the corner vertex
+    np.testing.assert_allclose(out.points[0][-1], [0, 0, 0], atol=1e-9)
+    np.testing.assert_allclose(out.points[1][0], [0, 0, 0], atol=1e-9)
+    assert run([u], corner_angle=np.pi).piece.tolist() == [0]  # cutting off
+
+
+def test_smooth_curves_and_corners_near_an_end_are_not_cut():
+    # A semicircle of radius 0.3 m turns by 2 · 2W / 0.3 = 15 degrees over the window: one piece.
+    assert run([arc([0, 0, 0], 0.3, 0, np.pi, 80)]).piece.tolist() == [0]
+    # An L whose short leg (1.5 W) is within the corner window of the end: not cut.
+    short = np.concatenate([line([0, 0, 0], [0.3, 0, 0], 31), line([0.3, 0, 0], [0.3, 1.5 * W, 0], 4)[1:]])
+    assert len(run([short], hook_length=0).piece) == 1
+
+
+@pytest.mark.parametrize("leg, pieces", [(2.5 * W, 1), (4 * W, 2)])
+def test_pieces_shorter_than_min_piece_lose_their_corner(leg, pieces):
+    # A Z whose middle leg is 2.5 or 4 widths long, min_piece = 3 widths.
+    z = np.concatenate([line([0, 0, 0], [0.2, 0, 0], 41), line([0.2, 0, 0], [0.2, leg, 0], 11)[1:],
+                        line([0.2, leg, 0], [0.4, leg, 0], 41)[1:]])
+    out = run([z], min_piece=3.0, corner_window=1.0)
+    assert len(out.piece) == (3 if pieces == 2 else 2)
+
+
 def test_three_vertex_stroke_passes_through_its_vertices():
     vertices = np.array([[0.0, 0.0, 0.0], [0.01, 0.005, 0.0], [0.02, 0.0, 0.001]])
     out = run([vertices])
@@ -208,7 +254,8 @@ def test_three_vertex_stroke_passes_through_its_vertices():
     np.testing.assert_allclose(out.points[0][[0, -1]], vertices[[0, 2]], atol=1e-12)
     assert len(out.points[0]) == 10  # min_points
     # Unequal legs make the quadratic's speed vary; the samples are still uniform in arc length.
-    lopsided = run([np.array([[0.0, 0.0, 0.0], [0.1, 0.01, 0.0], [0.11, 0.0, 0.0]])])
+    # (max_chord large: the 3 vertices themselves are fitted, not a subdivision of their chords.)
+    lopsided = run([np.array([[0.0, 0.0, 0.0], [0.1, 0.01, 0.0], [0.11, 0.0, 0.0]])], max_chord=100.0)
     steps = np.linalg.norm(np.diff(lopsided.points[0], axis=0), axis=1)
     np.testing.assert_allclose(steps, steps.mean(), rtol=1e-3)
 
@@ -294,7 +341,7 @@ def test_a_400_stroke_sketch_with_misclassified_zigzags_keeps_every_shape_stroke
     predicted[np.random.default_rng(1).choice(np.flatnonzero(predicted == 0), 70, replace=False)] = 1
     types = types_for(sketch, predicted)
     out = preprocess_shape_strokes(sketch, types)  # its speed is measured by benchmarks, not here
-    assert out.n_strokes == 230
+    assert len(np.unique(out.stroke_id)) == 230  # zig-zags are cut into several pieces
 
 
 # --------------------------------------------------------------------------- invalid inputs
@@ -320,6 +367,12 @@ def _sketch() -> Sketch:
         ({"min_points": 2.5}, "expected min_points an integer >= 2"),
         ({"min_points": True}, "expected min_points an integer >= 2"),
         ({"min_points": 10, "max_points": 9}, r"expected max_points an integer >= min_points \(10\)"),
+        ({"corner_angle": 0.0}, r"expected corner_angle in \(0, pi\]"),
+        ({"corner_angle": 3.5}, r"expected corner_angle in \(0, pi\]"),
+        ({"corner_window": 0.0}, "expected corner_window > 0"),
+        ({"min_piece": -1.0}, "expected min_piece >= 0"),
+        ({"max_chord": 0.0}, "expected max_chord > 0"),
+        ({"max_chord": float("nan")}, "expected max_chord > 0"),
     ],
 )
 def test_invalid_parameters(kwargs, match):

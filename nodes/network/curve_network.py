@@ -31,6 +31,8 @@ class CurveNetwork:
         Mean inkWidth of each curve's strokes.
     strokes : Ragged of (s_i,) int64
         Ids of the input strokes each curve came from.
+    dropped : tuple of str
+        One line per input curve left out of the network (an unconnected mark).
     """
 
     node_positions: np.ndarray
@@ -40,6 +42,7 @@ class CurveNetwork:
     control_points: Ragged
     width: np.ndarray
     strokes: Ragged
+    dropped: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         n = len(self.node_positions)

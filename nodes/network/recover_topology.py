@@ -1,6 +1,8 @@
 """Topology recovery: connect the consolidated edge curves into a curve network."""
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 from scipy import sparse
 from scipy.sparse.csgraph import connected_components
@@ -26,6 +28,7 @@ def recover_topology(
     endpoint_fraction: float = 0.05,
     n_control_points: int = 4,
     regularization: float = 1e-3,
+    min_isolated_length: float = 6.0,
 ) -> CurveNetwork:
     """Join curves that nearly meet at junctions, split curves at T-junctions, refit them.
 
@@ -73,6 +76,11 @@ def recover_topology(
     ``make_lsq_spline``, solved with the B-spline design matrix). Free ends stay where the
     input curve ended.
 
+    **Marks.** A curve without any connection and shorter than ``min_isolated_length`` ×
+    its width is left out of the network (listed in ``dropped``): a dot, tick or hatch
+    the classifier called Shape (it knows only Shape and Scribble), not an edge. Our
+    addition; the paper builds a curve from every cluster.
+
     **Output.** Nodes are numbered by first appearance over curve ends (curve 0 start,
     curve 0 end, curve 1 start, …) and then split points; curves keep the input order,
     the pieces of a split curve in parameter order, each keeping its curve's width and
@@ -93,6 +101,10 @@ def recover_topology(
         Control points of every output curve (>= 4; 4 is one cubic Bézier segment).
     regularization : float, default 1e-3
         Weight of the pull towards the mean of a junction's end positions, > 0.
+    min_isolated_length : float, default 6.0
+        Unconnected curves shorter than this × their width are dropped, >= 0 (0 keeps
+        all). Our choice: longer than the marks people add among their strokes (a few
+        widths) and shorter than an edge worth drawing.
 
     Returns
     -------
@@ -105,6 +117,8 @@ def recover_topology(
         that are not (n_i − 4, 3) with n_i >= 8.
     """
     _check_parameters(radius_scale, samples_per_width, endpoint_fraction, n_control_points, regularization)
+    if not (np.isfinite(min_isolated_length) and min_isolated_length >= 0):
+        raise ValueError(f"expected min_isolated_length >= 0, got {min_isolated_length}")
     c_count = curves.n_curves
     width = np.asarray(curves.width, dtype=np.float64)
     if not np.all(np.isfinite(width) & (width > 0)):
@@ -118,6 +132,21 @@ def recover_topology(
     spacing = width / samples_per_width
     sampled = sample_curves(knots, control, spacing)
     pairs, samples = find_connections(sampled, width, radius_scale)
+    if min_isolated_length > 0 and c_count:
+        connected = np.zeros(c_count, bool)
+        connected[pairs.ravel()] = True
+        mark = ~connected & (sampled.length < min_isolated_length * width)
+        if mark.any():
+            # Dropping unconnected curves changes no connection: build the network without them.
+            dropped = tuple(f"curve {c} (strokes {np.asarray(curves.strokes[c]).tolist()}): unconnected and "
+                            f"{sampled.length[c]:.3g} m long, under {min_isolated_length:g} widths"
+                            for c in np.flatnonzero(mark))
+            network = recover_topology(
+                _subset(curves, np.flatnonzero(~mark)), radius_scale=radius_scale,
+                samples_per_width=samples_per_width, endpoint_fraction=endpoint_fraction,
+                n_control_points=n_control_points, regularization=regularization, min_isolated_length=0.0,
+            )
+            return dataclasses.replace(network, dropped=dropped)
 
     # Ends and splits. Slots: 2c = start of curve c, 2c + 1 = its end, 2C + k = split k.
     own_radius = radius_scale * width
@@ -223,6 +252,17 @@ def recover_topology(
         control_points=Ragged.from_list(out_control, dtype=np.float64, width=(3,)),
         width=out_width,
         strokes=Ragged.from_list(out_strokes, dtype=np.int64),
+    )
+
+
+def _subset(curves: EdgeCurves, rows: np.ndarray) -> EdgeCurves:
+    """The curves of *rows*, in order."""
+    def pick(ragged: Ragged, dtype, width=()) -> Ragged:
+        return Ragged.from_list([np.asarray(ragged[int(r)]) for r in rows], dtype=dtype, width=width)
+    return EdgeCurves(
+        cluster=np.asarray(curves.cluster)[rows], knots=pick(curves.knots, np.float64),
+        control_points=pick(curves.control_points, np.float64, (3,)), points=pick(curves.points, np.float64, (3,)),
+        width=np.asarray(curves.width)[rows], strokes=pick(curves.strokes, np.int64),
     )
 
 

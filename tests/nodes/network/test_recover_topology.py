@@ -188,6 +188,20 @@ def test_a_curve_alone_has_two_free_ends_at_its_ends():
     assert np.abs(np.linalg.norm(p[:, :2], axis=1) - 0.1).max() < 0.2 * W
 
 
+def test_short_unconnected_marks_are_dropped_and_listed():
+    # An L (two 0.2 m edges) and, far from it, a 4-width tick and an 8-width dash.
+    lines = [_seg([0, 0, 0], [0.2, 0, 0]), _seg([0.2, 0, 0], [0.2, 0.2, 0]),
+             _seg([0.1, 0.1, 0], [0.1 + 4 * W, 0.1, 0]), _seg([0.05, 0.15, 0], [0.05 + 8 * W, 0.15, 0])]
+    net = recover_topology(_curves(lines))
+    assert net.n_curves == 3  # the L and the dash
+    assert len(net.dropped) == 1 and net.dropped[0].startswith("curve 2 (strokes [20, 21]): unconnected")
+    assert recover_topology(_curves(lines), min_isolated_length=0.0).n_curves == 4
+    assert recover_topology(_curves(lines), min_isolated_length=10.0).n_curves == 2
+    # a short curve that touches the network stays
+    touching = lines[:2] + [_seg([0.2 + 0.5 * W, 0.1, 0], [0.2 + 4 * W, 0.1, 0])]
+    assert recover_topology(_curves(touching)).n_curves == 4  # the L's leg split at the T
+
+
 def test_overshooting_end_is_trimmed_to_the_junction():
     lines = [_seg([-0.1, 0, 0], [0.1, 0, 0]), _seg([0, -0.6 * W, 0], [0, 0.2, 0])]  # stem crosses by 0.6 W
     net = recover_topology(_curves(lines))
@@ -250,6 +264,7 @@ def test_n_control_points_sets_the_output_spline_size():
     ({"n_control_points": 5.0}, r"expected an integer n_control_points >= 4, got 5.0"),
     ({"n_control_points": True}, r"expected an integer n_control_points >= 4, got True"),
     ({"regularization": 0.0}, r"expected regularization > 0, got 0.0"),
+    ({"min_isolated_length": -1.0}, r"expected min_isolated_length >= 0, got -1.0"),
 ])
 def test_invalid_parameters_are_rejected(kwargs, match):
     with pytest.raises(ValueError, match=match):

@@ -44,8 +44,9 @@ def evaluate_network(
     clusters of its most common GT edge's count / strokes) of the clusters against the GT
     edge of each stroke. A stroke drawing several edges (``stroke_edges``) counts for the
     one it covers most: the edge nearest (exact distance to its polyline) to the most of
-    the stroke's vertices; ties go to the smaller summed distance, then the lower edge id.
-    A stroke cut into pieces counts with the cluster of its longest piece. The same
+    the stroke's resampled points (from ``strokes``, uniform in arc length, so by length);
+    ties go to the smaller summed distance, then the lower edge id. A stroke cut into
+    pieces counts with the cluster of its longest piece. The same
     scores over the pieces (``piece_ari``, ``piece_purity``; each piece's edge is the one
     of its stroke's edges nearest to most of its resampled points) show whether the cut
     pieces found their own edges. Strokes in ``clusters`` with a GT label other than Shape
@@ -221,7 +222,10 @@ def _cluster_scores(clusters: ShapeClusters, strokes: PreprocessedStrokes, sketc
         if not len(candidates):
             without_edge += 1
             continue
-        stroke_truth.append(_covered_most(sketch.stroke(int(i)), candidates, gt_edges))
+        # Points uniform in arc length (the resampled pieces), so "covers most" is by length,
+        # not by the recorded vertices, which crowd where the pen slowed (at corners).
+        stroke_truth.append(_covered_most(np.concatenate([np.asarray(strokes.points[int(r)]) for r in rows]),
+                                          candidates, gt_edges))
         stroke_predicted.append(int(cluster[rows[np.argmax(length[rows])]]))
         for r in rows:
             piece_truth.append(_covered_most(np.asarray(strokes.points[int(r)]), candidates, gt_edges))

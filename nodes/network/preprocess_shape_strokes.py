@@ -93,7 +93,7 @@ def preprocess_shape_strokes(
     min_step: float = 0.1,
     hook_length: float = 0.1,
     hook_angle: float = np.pi / 2,
-    corner_angle: float = np.pi / 4,
+    corner_angle: float = np.pi / 5,
     corner_window: float = 2.0,
     min_piece: float = 3.0,
     smoothing: float = 0.1,
@@ -123,8 +123,10 @@ def preprocess_shape_strokes(
         on Fiorentino et al. 2003 (a plain corner of an L-shaped stroke is not trimmed).
     corner_angle : float, radians
         Cut a stroke where it turns by more than this over ``corner_window`` on either side,
-        in (0, π] (π: never). Our choice: π / 4, well below the 90° corners of boxes and
-        above the turn of a curve of radius 10 cm over the window at 2 cm ink.
+        in (0, π] (π: never). Our choice: π / 5 (36°), below the 90° corners of boxes and the
+        shallower ones of roofs, above the turn over the window of a curve of radius 6.4
+        inkWidths (13 cm at 2 cm ink). On mrsketch47, π / 5 against π / 4: edge F1 0.825
+        against 0.810, stroke ARI 0.876 against 0.868.
     corner_window : float
         Arc length of the chords of the corner test, × inkWidth, > 0. Our choice: 2.0 (longer
         than the ink blob of a corner, short against an edge).

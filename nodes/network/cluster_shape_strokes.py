@@ -23,6 +23,7 @@ def cluster_shape_strokes(
     eps_fallback: float = 0.1,
     min_sequence: int = 8,
     knee_min_span: float = 0.1,
+    fan_coverage: float = 0.5,
 ) -> ShapeClusters:
     """Group the Shape strokes into clusters, one per depicted edge.
 
@@ -34,6 +35,13 @@ def cluster_shape_strokes(
     (a single grazing point is noise, not a shared edge). Points are compared point to
     point, as in the paper, so the resampling spacing of the strokes should be at most
     about *r* — coarser sampling misses matches between coincident strokes.
+
+    **Fans.** A matching sequence is also ignored when it holds exactly one end of each
+    stroke, both strokes leave it in the same direction (the vectors from the sequence's
+    inner end to each stroke's other end have a positive dot product) and it holds fewer
+    than ``fan_coverage`` of the points of either stroke: there two edges leave one vertex
+    at a small angle (the ribs of a dome or a tent at their apex run within the radius for
+    many widths). Our addition; ``fan_coverage = 0`` gives the paper's score.
 
     **Score.** Score_Shape(i → j) is the mean, over the matching sequences, of
     ``|t̄_i · t̄_j|``, with t̄_i the normalised mean tangent of the run on *i* and t̄_j the
@@ -91,6 +99,12 @@ def cluster_shape_strokes(
         0.85 with 8, 0.83 with 12.
     knee_min_span : float, default 0.1
         Minimum rise (distance units) of the 1-NN curve for its knee to be used.
+    fan_coverage : float, default 0.5
+        A matching sequence at one end of both strokes, which both leave the same way, is a
+        fan (ignored) when it holds fewer than this fraction of either stroke's points, in
+        [0, 1] (0: never). Our choice: 0.5 — two partial over-sketches of an edge from one
+        vertex share at least the shorter one's half. On mrsketch47: ARI 0.876 (0) →
+        0.889 (0.5); the apex pavilion P01_03 0.06 → 0.61.
 
     Returns
     -------
@@ -103,6 +117,8 @@ def cluster_shape_strokes(
         are not positive.
     """
     _check_parameters(radius_scale, min_samples, eps, eps_fallback, min_sequence, knee_min_span)
+    if not (np.isfinite(fan_coverage) and 0 <= fan_coverage <= 1):
+        raise ValueError(f"expected fan_coverage in [0, 1], got {fan_coverage}")
     m = strokes.n_strokes
     points = np.asarray(strokes.points.values, dtype=np.float64)
     tangents = np.asarray(strokes.tangents.values, dtype=np.float64)
@@ -131,8 +147,10 @@ def cluster_shape_strokes(
         b = near["j"].astype(np.int64)
         t_i = tangents[offsets[i] : offsets[i + 1]]
         t_j = tangents[offsets[j] : offsets[j + 1]]
-        forward = _directional_score(a, b, t_i, t_j, min_sequence)
-        backward = _directional_score(b, a, t_j, t_i, min_sequence)
+        p_i = points[offsets[i] : offsets[i + 1]]
+        p_j = points[offsets[j] : offsets[j + 1]]
+        forward = _directional_score(a, b, p_i, p_j, t_i, t_j, min_sequence, fan_coverage)
+        backward = _directional_score(b, a, p_j, p_i, t_j, t_i, min_sequence, fan_coverage)
         scores[row] = 0.5 * (forward + backward)
     keep = scores > 0
     pairs, scores = candidates[keep], np.minimum(scores[keep], 1.0)
@@ -203,7 +221,8 @@ def _candidate_pairs(points: np.ndarray, offsets: np.ndarray, width: np.ndarray,
     return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
 
 
-def _directional_score(a: np.ndarray, b: np.ndarray, t_a: np.ndarray, t_b: np.ndarray, min_sequence: int) -> float:
+def _directional_score(a: np.ndarray, b: np.ndarray, p_a: np.ndarray, p_b: np.ndarray, t_a: np.ndarray,
+                       t_b: np.ndarray, min_sequence: int, fan_coverage: float) -> float:
     """Score(i → j) from the point pairs (a on i, b on j) within the radius; 0 without a sequence."""
     matched = np.unique(a)
     breaks = np.flatnonzero(np.diff(matched) > 1) + 1
@@ -212,14 +231,31 @@ def _directional_score(a: np.ndarray, b: np.ndarray, t_a: np.ndarray, t_b: np.nd
     run_of_matched = np.cumsum(run_of_matched)
     n_runs = int(run_of_matched[-1]) + 1
     run_length = np.bincount(run_of_matched, minlength=n_runs)
-    good = run_length >= min_sequence
-    if not good.any():
-        return 0.0
-    mean_a = _grouped_sum(t_a[matched], run_of_matched, n_runs)
     # Corresponding points: each point of j counted once per run it is near.
     run_of_pair = run_of_matched[np.searchsorted(matched, a)]
     key = np.unique(run_of_pair * (len(t_b) + 1) + b)
     run_b, point_b = np.divmod(key, len(t_b) + 1)
+    # Where each run lies on both strokes: its first/last point on i, on j.
+    first_a = np.full(n_runs, len(t_a)); last_a = np.full(n_runs, -1)
+    np.minimum.at(first_a, run_of_matched, matched); np.maximum.at(last_a, run_of_matched, matched)
+    first_b = np.full(n_runs, len(t_b)); last_b = np.full(n_runs, -1)
+    np.minimum.at(first_b, run_b, point_b); np.maximum.at(last_b, run_b, point_b)
+    count_b = np.bincount(run_b, minlength=n_runs)
+    end_a, end_b = len(t_a) - 1, len(t_b) - 1
+    # A run holding exactly one end of each stroke, which both strokes leave in the same
+    # direction (towards their other ends): a fan of two edges leaving one vertex at a small
+    # angle, unless it covers much of either stroke (partial over-sketches of one edge).
+    one_end_a = (first_a == 0) != (last_a == end_a)
+    one_end_b = (first_b == 0) != (last_b == end_b)
+    leave_a = np.where((first_a == 0)[:, None], p_a[-1] - p_a[np.minimum(last_a, end_a)], p_a[0] - p_a[np.maximum(first_a, 0)])
+    leave_b = np.where((first_b == 0)[:, None], p_b[-1] - p_b[np.minimum(last_b, end_b)], p_b[0] - p_b[np.maximum(first_b, 0)])
+    along = np.einsum("ij,ij->i", leave_a, leave_b)
+    ends = one_end_a & one_end_b
+    fan = ends & (along > 0) & (run_length < fan_coverage * len(t_a)) & (count_b < fan_coverage * len(t_b))
+    good = (run_length >= min_sequence) & ~fan
+    if not good.any():
+        return 0.0
+    mean_a = _grouped_sum(t_a[matched], run_of_matched, n_runs)
     mean_b = _grouped_sum(t_b[point_b], run_b, n_runs)
     norm_a = np.linalg.norm(mean_a, axis=1)
     norm_b = np.linalg.norm(mean_b, axis=1)

@@ -154,6 +154,24 @@ def test_strokes_continuing_each_other_through_a_vertex_need_a_long_matching_seq
     assert cluster_shape_strokes(make_strokes(polylines), eps=0.1, min_sequence=2).n_clusters == 1
 
 
+def _fan(angle_deg: float, length: float = 0.6):
+    """Two strokes leaving the origin along x and at *angle_deg* from it, each drawn twice."""
+    a = np.radians(angle_deg)
+    tip = np.array([np.cos(a), np.sin(a), 0.0]) * length
+    return [_segment([0, 0, 0], [length, 0, 0]), _segment([0, 0.2 * W, 0], [length, 0.2 * W, 0]),
+            _segment([0, 0, 0], tip), _segment([0.0, -0.2 * W, 0], tip + [0, -0.2 * W, 0])]
+
+
+def test_edges_fanning_out_of_one_vertex_at_a_small_angle_stay_apart():
+    # At 3 degrees the two edges run within 1.5 widths for about 30 widths from the vertex.
+    fan = cluster_shape_strokes(make_strokes(_fan(3.0)), eps=0.1)
+    assert fan.cluster.tolist() == [0, 0, 1, 1]
+    assert cluster_shape_strokes(make_strokes(_fan(3.0)), eps=0.1, fan_coverage=0.0).n_clusters == 1
+    # partial over-sketches of one edge from the same vertex share more than half the shorter
+    partial = [_segment([0, 0, 0], [0.3, 0, 0]), _segment([0, 0.2 * W, 0], [0.18, 0.2 * W, 0])]
+    assert cluster_shape_strokes(make_strokes(partial), eps=0.1).n_clusters == 1
+
+
 def test_eps_fallback_for_short_or_flat_curves():
     # two strokes: curve of 2 points
     two = cluster_shape_strokes(
@@ -219,6 +237,8 @@ def test_230_strokes_one_cluster_per_edge_roughly():
         ({"eps_fallback": 0.0}, "eps_fallback > 0"),
         ({"min_sequence": 0}, "min_sequence >= 1"),
         ({"knee_min_span": -0.1}, "knee_min_span >= 0"),
+        ({"fan_coverage": 1.5}, r"expected fan_coverage in \[0, 1\]"),
+        ({"fan_coverage": -0.1}, r"expected fan_coverage in \[0, 1\]"),
     ],
 )
 def test_invalid_parameters(kwargs, match):

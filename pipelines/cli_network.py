@@ -1,17 +1,23 @@
-"""``s2s bench network``: seconds of the curve network stages on P09_04 and on the whole dataset."""
+"""``s2s network report | cassie`` and ``s2s bench network`` (stage seconds on P09_04 and the dataset)."""
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import tempfile
 import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
+from s2s_graph.errors import InputError
 from s2s_graph.executor import run
 from s2s_graph.store import Store
 
-from .cli_dataset import _artifact, _overrides, _scheduler, dataset_job
+from .cli_dataset import DEFAULT_NAME, _artifact, _overrides, _scheduler, dataset_job
+
+#: The CASSIE sample beside the repository (``../shared/datasets/cassie-sample``).
+CASSIE_DEFAULT = Path(__file__).resolve().parents[2] / "shared" / "datasets" / "cassie-sample"
 
 STAGES = ("preprocess_shape_strokes", "cluster_shape_strokes", "consolidate_clusters", "recover_topology")
 
@@ -60,3 +66,105 @@ def _timed(seconds: dict[str, float], name: str, func: Callable[[], Any]) -> Any
     result = func()
     seconds[name] = time.perf_counter() - t
     return result
+
+
+# --------------------------------------------------------------------------- s2s network …
+
+REPORT_KEYS = ("cluster_ari", "cluster_purity", "piece_ari", "junction_precision", "junction_recall", "junction_f1",
+               "edge_precision", "edge_recall", "edge_f1", "curve_deviation")
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    """Dataset means and per-sketch rows of the network scores (computed, or read from the cache)."""
+    from .cli_classifier import _run_targets
+
+    store, record = _run_targets(args, ("network_scores",), progress=not args.json)
+    scores = _artifact(store, record, "*", "network_scores")
+    if args.json:
+        print(json.dumps(scores, indent=2))
+        return 0
+    print(f"Curve network scores, dataset {args.dataset} ({scores['n_sketches']} sketches; mean curve deviation in "
+          "inkWidths; targets: ARI, junction F1, edge F1 >= 0.90, deviation <= 0.5)")
+    print("| sketch | " + " | ".join(REPORT_KEYS) + " |")
+    print("|" + " --- |" * (len(REPORT_KEYS) + 1))
+    for row in scores["sketches"]:
+        print(f"| {row['id']} | " + " | ".join(f"{row[k]:.3f}" for k in REPORT_KEYS) + " |")
+    print("| **mean** | " + " | ".join(f"**{scores[k]:.3f}**" for k in REPORT_KEYS) + " |")
+    return 0
+
+
+def cassie_networks(directory: Path, *, radius: float = 0.02) -> list[dict[str, Any]]:
+    """Every CASSIE sketch in *directory* through the network stages, all strokes Shape.
+
+    Sketches with a ``sketch_graph/<stem>.json`` are compared with its nodes
+    (:func:`~nodes.network.graph_junction_recall.graph_junction_recall`, within *radius*).
+    """
+    import numpy as np
+
+    from nodes.classify.stroke_types import StrokeTypes
+    from nodes.network.cluster_shape_strokes import cluster_shape_strokes
+    from nodes.network.consolidate_clusters import consolidate_clusters
+    from nodes.network.graph_junction_recall import graph_junction_recall
+    from nodes.network.preprocess_shape_strokes import preprocess_shape_strokes
+    from nodes.network.recover_topology import recover_topology
+    from nodes.sketch.import_sketch import import_sketch
+
+    files = sorted((directory / "sketch_history").glob("*.json"))
+    if not files:
+        raise InputError(f"expected CASSIE sketches in {directory / 'sketch_history'}, got none")
+    rows = []
+    for path in files:
+        sketch = import_sketch(path.read_bytes(), path.name)
+        n = sketch.n_strokes
+        types = StrokeTypes(stroke_id=np.asarray(sketch.stroke_id).copy(), predicted=np.ones(n, np.int8),
+                            p_shape=np.ones(n), fallback=np.zeros(n, bool), model="all strokes Shape",
+                            features=(), fallback_features=(), reason="CASSIE: every stroke is a curve",
+                            training_hash="")
+        started = time.perf_counter()
+        strokes = preprocess_shape_strokes(sketch, types)
+        clusters = cluster_shape_strokes(strokes)
+        network = recover_topology(consolidate_clusters(strokes, clusters))
+        row: dict[str, Any] = {
+            "sketch": path.stem, "strokes": n, "pieces": strokes.n_strokes, "clusters": clusters.n_clusters,
+            "curves": network.n_curves, "nodes": len(network.node_kind),
+            "junctions": int(np.sum(network.node_kind == 1)), "seconds": round(time.perf_counter() - started, 3),
+        }
+        graph_file = directory / "sketch_graph" / f"{path.stem}.json"
+        if graph_file.exists():
+            graph = json.loads(graph_file.read_text())
+            positions = np.array([node["position"] for node in graph["nodes"]], np.float64).reshape(-1, 3)
+            degree = np.array([len(node["neighbor_edges"]) for node in graph["nodes"]], np.int64)
+            row.update(graph_junction_recall(network, positions, degree, radius=radius))
+        rows.append(row)
+    return rows
+
+
+def cmd_cassie(args: argparse.Namespace) -> int:
+    rows = cassie_networks(Path(args.directory), radius=args.radius)
+    if args.json:
+        print(json.dumps(rows, indent=2))
+        return 0
+    for r in rows:
+        line = (f"{r['sketch']}: {r['strokes']} strokes -> {r['pieces']} pieces, {r['clusters']} clusters, "
+                f"{r['curves']} curves, {r['junctions']} junctions ({r['seconds']} s)")
+        if "junction_recall" in r:
+            line += (f"; sketch_graph junctions (>= 2 segments) {r['n_graph_junctions']}: recall within "
+                     f"{100 * r['radius']:g} cm {r['junction_recall']:.3f} by junctions, {r['node_recall']:.3f} by any node")
+        else:
+            line += "; no sketch_graph to compare with"
+        print(line)
+    return 0
+
+
+def add_network_command(sub: Any, common: Callable[..., None]) -> None:
+    parser = sub.add_parser("network", help="the curve network stages: scores against ground truth, CASSIE check")
+    nsub = parser.add_subparsers(dest="network_command", required=True)
+    p = nsub.add_parser("report", help="per-sketch and mean network scores of a dataset variant (markdown or --json)")
+    common(p, pipeline=False)
+    p.add_argument("--dataset", default=DEFAULT_NAME, help="dataset variant name (see `s2s dataset build`)")
+    p.set_defaults(func=cmd_report)
+    p = nsub.add_parser("cassie", help="networks of the CASSIE sample (all strokes Shape) against its sketch_graph")
+    p.add_argument("--directory", default=str(CASSIE_DEFAULT), help="the cassie-sample folder")
+    p.add_argument("--radius", type=float, default=0.02, help="matching distance, metres (default 0.02)")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_cassie)

@@ -1,4 +1,4 @@
-"""The domain subcommands of ``s2s`` (sketch import, the dataset, the classifier), registered into the CLI."""
+"""The domain subcommands of ``s2s`` (sketch import, the dataset, the classifier, the network), registered into the CLI."""
 from __future__ import annotations
 
 import argparse
@@ -18,6 +18,7 @@ def register(sub: Any, benches: dict[str, Callable[[argparse.Namespace], dict[st
     benches["dataset"] = bench_dataset
     add_classifier_command(sub, common)
     benches["classifier"] = bench_classifier
-    from .cli_network import bench_network
+    from .cli_network import add_network_command, bench_network
 
+    add_network_command(sub, common)
     benches["network"] = bench_network

@@ -2,13 +2,15 @@
 (the dataset-wide figures go in the notes; targets are issue 5's, not asserted here)."""
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from scipy.interpolate import BSpline
 
 from nodes.network.network_scores import MEAN_KEYS
 
-from .conftest import artifact
+from .conftest import SMALL_GRID_SETS, artifact
 
 pytestmark = pytest.mark.slow
 
@@ -43,3 +45,33 @@ def test_network_curves_pass_through_their_nodes(built):
     dropped_ids = {int(line.split()[1].rstrip(":")) for line in strokes.dropped}
     assert set(np.asarray(strokes.stroke_id).tolist()) | dropped_ids == shape_ids
     assert strokes.n_strokes > len(shape_ids) - len(dropped_ids)  # some strokes were cut at corners
+
+
+def test_cassie_sketches_give_networks_compared_with_their_sketch_graph():
+    from pipelines.cli_network import cassie_networks
+
+    from .conftest import CASSIE
+
+    if not (CASSIE / "sketch_history").is_dir():
+        pytest.skip(f"CASSIE sample not found at {CASSIE}")
+    rows = {r["sketch"]: r for r in cassie_networks(CASSIE)}
+    assert set(rows) == {"01-0-1", "02-1-2", "03-2-1"}
+    for r in rows.values():
+        assert r["curves"] > 0 and r["junctions"] > 0
+    # the two structured sketches have a graph; recall is a fraction of its junctions
+    for stem in ("02-1-2", "03-2-1"):
+        assert rows[stem]["n_graph_junctions"] > 0
+        assert 0 < rows[stem]["junction_recall"] <= rows[stem]["node_recall"] <= 1
+    assert "junction_recall" not in rows["01-0-1"]
+
+
+def test_network_report_cli_prints_the_table(built, capsys):
+    from s2s_graph.cli import main
+
+    store, _ = built
+    assert main(["network", "report", "--store", store.url, "--scheduler", "sync", "--quiet", *SMALL_GRID_SETS]) == 0
+    out = capsys.readouterr().out
+    assert "| P09_04 |" in out and "| **mean** |" in out
+    assert main(["network", "report", "--store", store.url, "--scheduler", "sync", "--quiet", "--json", *SMALL_GRID_SETS]) == 0
+    scores = json.loads(capsys.readouterr().out)
+    assert scores["n_sketches"] == 47 and 0 <= scores["edge_f1"] <= 1

@@ -5,7 +5,9 @@ import dataclasses
 
 import numpy as np
 from scipy import sparse
+from scipy.interpolate import BSpline
 from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
 
 from s2s_graph.artifacts import Ragged
 
@@ -29,6 +31,8 @@ def recover_topology(
     n_control_points: int = 4,
     regularization: float = 1e-3,
     min_isolated_length: float = 6.0,
+    continuation_scale: float = 4.0,
+    continuation_angle: float = np.pi / 6,
 ) -> CurveNetwork:
     """Join curves that nearly meet at junctions, split curves at T-junctions, refit them.
 
@@ -53,6 +57,13 @@ def recover_topology(
     ``radius_scale × w_i`` in arc length (chained) are merged into one at their mean arc
     length.
 
+    **Continuations.** Two free ends (ends without a connection) of different curves
+    closer than ``continuation_scale × min(w_i, w_j)`` join (as if connected) when they face
+    each other: each end's outward tangent points at the other end and the two tangents are
+    antiparallel, within ``continuation_angle``. Greedy, closest pair first, each end
+    once. Our addition: an edge drawn as two strokes that stop short of each other by more
+    than the connection radius gives two clusters and two curves.
+
     **Junctions.** Constrained ends and split points are nodes of the "must meet" graph
     (one edge per connection); each connected component is one junction. Its point
     minimises, by BFGS from the mean of the p_i, ``Σ_i ‖(p − p_i) × t_i‖`` over the curve
@@ -75,6 +86,13 @@ def recover_topology(
     interior ones are the linear least-squares fit (the pinned variant of
     ``make_lsq_spline``, solved with the B-spline design matrix). Free ends stay where the
     input curve ended.
+
+    **Merges.** A junction where exactly two curve ends meet, turning by at most
+    ``continuation_angle``, is no junction: the chain of curves through such nodes is
+    refitted as one curve (its polylines joined through the junction points) with the
+    chain's end nodes, unless the chain is closed or the single curve would leave the joined
+    polyline by more than half its width (a bend that 4 control points cannot follow).
+    Our addition; a square's corners (degree 2, turning 90°) stay nodes.
 
     **Marks.** A curve without any connection and shorter than ``min_isolated_length`` ×
     its width is left out of the network (listed in ``dropped``): a dot, tick or hatch
@@ -101,6 +119,13 @@ def recover_topology(
         Control points of every output curve (>= 4; 4 is one cubic Bézier segment).
     regularization : float, default 1e-3
         Weight of the pull towards the mean of a junction's end positions, > 0.
+    continuation_scale : float, default 4.0
+        Free ends facing each other (see **Continuations**) join when closer than this ×
+        the thinner curve's width, >= 0 (0: never). Our choice: a stroke continuing
+        another often stops more than the 1.5-width radius short of it.
+    continuation_angle : float, default π / 6
+        Largest turn between two curves for a continuation and for merging two curves at a
+        junction of degree 2, radians in [0, π / 2] (0: neither).
     min_isolated_length : float, default 6.0
         Unconnected curves shorter than this × their width are dropped, >= 0 (0 keeps
         all). Our choice: longer than the marks people add among their strokes (a few
@@ -119,6 +144,10 @@ def recover_topology(
     _check_parameters(radius_scale, samples_per_width, endpoint_fraction, n_control_points, regularization)
     if not (np.isfinite(min_isolated_length) and min_isolated_length >= 0):
         raise ValueError(f"expected min_isolated_length >= 0, got {min_isolated_length}")
+    if not (np.isfinite(continuation_scale) and continuation_scale >= 0):
+        raise ValueError(f"expected continuation_scale >= 0, got {continuation_scale}")
+    if not (np.isfinite(continuation_angle) and 0 <= continuation_angle <= np.pi / 2):
+        raise ValueError(f"expected continuation_angle in [0, pi/2], got {continuation_angle}")
     c_count = curves.n_curves
     width = np.asarray(curves.width, dtype=np.float64)
     if not np.all(np.isfinite(width) & (width > 0)):
@@ -145,6 +174,7 @@ def recover_topology(
                 _subset(curves, np.flatnonzero(~mark)), radius_scale=radius_scale,
                 samples_per_width=samples_per_width, endpoint_fraction=endpoint_fraction,
                 n_control_points=n_control_points, regularization=regularization, min_isolated_length=0.0,
+                continuation_scale=continuation_scale, continuation_angle=continuation_angle,
             )
             return dataclasses.replace(network, dropped=dropped)
 
@@ -181,6 +211,9 @@ def recover_topology(
             for _, k, side in group:
                 conn_slot[k, side] = slot
     n_slots = 2 * c_count + len(split_u)
+    if continuation_scale > 0 and continuation_angle > 0 and c_count > 1:
+        extra = _continuations(sampled, width, conn_slot, continuation_scale, continuation_angle)
+        conn_slot = np.concatenate([conn_slot, extra]) if len(extra) else conn_slot
     graph = sparse.csr_matrix((np.ones(len(conn_slot)), (conn_slot[:, 0], conn_slot[:, 1])), shape=(n_slots, n_slots))
     _, component = connected_components(graph, directed=False)
     constrained = np.zeros(n_slots, bool)
@@ -225,11 +258,10 @@ def recover_topology(
                 points, np.array([t[1] for t in terms[node]]), scale, regularization, reach + 2.0 * radius_scale,
             )
 
-    # Refit every piece with its ends pinned to its nodes.
-    knot_vector = clamped_knots(n_control_points)
-    curve_nodes = np.zeros((len(pieces), 2), np.int64)
-    out_control, out_width, out_strokes = [], np.zeros(len(pieces)), []
-    for row, (c, ua, ub, sa, sb) in enumerate(pieces):
+    # Polyline of every piece between its nodes: trimmed at a constrained end to the sample
+    # nearest the junction, which is prepended / appended (an extension).
+    polylines: list[np.ndarray] = []
+    for c, ua, ub, sa, sb in pieces:
         start, end = positions[node_of_slot[sa]], positions[node_of_slot[sb]]
         h = float(spacing[c])
         s0, s1 = float(sampled.s_at(c, ua)), float(sampled.s_at(c, ub))
@@ -240,19 +272,158 @@ def recover_topology(
         half = n // 2
         k0 = int(np.argmin(np.linalg.norm(points[: half + 1] - start, axis=1))) if constrained[sa] else 0
         k1 = half + int(np.argmin(np.linalg.norm(points[half:] - end, axis=1))) if constrained[sb] else n - 1
-        out_control.append(fit_pinned(points[k0 : k1 + 1], start, end, knot_vector, h))
-        curve_nodes[row] = node_of_slot[sa], node_of_slot[sb]
-        out_width[row] = width[c]
-        out_strokes.append(np.asarray(curves.strokes[c], np.int64).copy())
+        polylines.append(points[k0 : k1 + 1])
+    ends = [(int(node_of_slot[sa]), int(node_of_slot[sb])) for _, _, _, sa, sb in pieces]
+    knot_vector = clamped_knots(n_control_points)
+    chains = _merge_chains(pieces, ends, kinds, sampled, continuation_angle)
+    rows: list[tuple[int, int, np.ndarray, float, np.ndarray]] = []  # start, end, control, width, strokes
+    for chain in chains:
+        fitted = _fit_chain(chain, ends, polylines, positions, pieces, spacing, width, curves, knot_vector)
+        if fitted is None:  # the merged curve cannot follow the chain: its pieces stay curves
+            rows.extend(_fit_chain([step], ends, polylines, positions, pieces, spacing, width, curves, knot_vector)
+                        for step in chain)
+        else:
+            rows.append(fitted)
+    # Nodes no curve ends at any more (merged junctions) are dropped; the rest keep their order.
+    used = np.zeros(n_nodes, bool)
+    for a, b, *_ in rows:
+        used[[a, b]] = True
+    new_id = np.cumsum(used) - 1
     return CurveNetwork(
-        node_positions=positions,
-        node_kind=np.asarray(kinds, np.int8),
-        curve_nodes=curve_nodes,
-        knots=Ragged.from_list([knot_vector.copy() for _ in pieces], dtype=np.float64),
-        control_points=Ragged.from_list(out_control, dtype=np.float64, width=(3,)),
-        width=out_width,
-        strokes=Ragged.from_list(out_strokes, dtype=np.int64),
+        node_positions=positions[used],
+        node_kind=np.asarray(kinds, np.int8)[used],
+        curve_nodes=np.array([[new_id[a], new_id[b]] for a, b, *_ in rows], np.int64).reshape(-1, 2),
+        knots=Ragged.from_list([knot_vector.copy() for _ in rows], dtype=np.float64),
+        control_points=Ragged.from_list([r[2] for r in rows], dtype=np.float64, width=(3,)),
+        width=np.array([r[3] for r in rows], np.float64),
+        strokes=Ragged.from_list([r[4] for r in rows], dtype=np.int64),
     )
+
+
+def _continuations(sampled, width: np.ndarray, conn_slot: np.ndarray, scale: float, angle: float) -> np.ndarray:
+    """(k, 2) end-slot pairs of free ends that face each other within ``scale × min(w)``."""
+    c_count = len(width)
+    taken = np.zeros(2 * c_count, bool)
+    taken[conn_slot[(conn_slot >= 0) & (conn_slot < 2 * c_count)]] = True
+    free = np.flatnonzero(~taken)
+    if len(free) < 2:
+        return np.zeros((0, 2), np.int64)
+    curve, side = free // 2, free % 2
+    position = np.array([sampled.splines[c](float(e)) for c, e in zip(curve, side)])
+    derivative = np.array([sampled.splines[c](float(e), nu=1) for c, e in zip(curve, side)])
+    outward = derivative * np.where(side == 1, 1.0, -1.0)[:, None]
+    norm = np.linalg.norm(outward, axis=1)
+    outward = outward / np.where(norm > 0, norm, 1.0)[:, None]
+    pairs = cKDTree(position).query_pairs(scale * float(width.max()), output_type="ndarray")
+    cos = np.cos(angle)
+    candidates = []
+    for i, j in pairs:
+        if curve[i] == curve[j]:
+            continue
+        gap = position[j] - position[i]
+        d = float(np.linalg.norm(gap))
+        if d >= scale * min(width[curve[i]], width[curve[j]]):
+            continue
+        facing = float(outward[i] @ outward[j]) <= -cos
+        if d > 0:
+            facing &= float(outward[i] @ gap) >= cos * d and float(-outward[j] @ gap) >= cos * d
+        if facing:
+            candidates.append((d, int(free[i]), int(free[j])))
+    out, used = [], set()
+    for _, a, b in sorted(candidates):
+        if a not in used and b not in used:
+            used.update((a, b))
+            out.append((a, b))
+    return np.array(out, np.int64).reshape(-1, 2)
+
+
+def _merge_chains(pieces, ends, kinds, sampled, angle: float) -> list[list[tuple[int, bool]]]:
+    """Pieces grouped into chains through junctions of degree 2 that turn by <= *angle*.
+
+    Each chain is a list of (piece, reversed) from one end node to the other; closed chains
+    and everything else are single pieces.
+    """
+    at: dict[int, list[tuple[int, int]]] = {}
+    for row, (a, b) in enumerate(ends):
+        at.setdefault(a, []).append((row, 0))
+        at.setdefault(b, []).append((row, 1))
+    smooth = set()
+    if angle > 0:
+        cos = np.cos(angle)
+        for node, incident in at.items():
+            if kinds[node] != JUNCTION or len(incident) != 2 or incident[0][0] == incident[1][0]:
+                continue
+            directions = []
+            for row, side in incident:
+                c, ua, ub = pieces[row][:3]
+                d = sampled.splines[c](ub if side else ua, nu=1) * (-1.0 if side else 1.0)  # into the piece
+                directions.append(d / max(float(np.linalg.norm(d)), 1e-300))
+            if float(directions[0] @ directions[1]) <= -cos:
+                smooth.add(node)
+    done = np.zeros(len(pieces), bool)
+    chains: list[list[tuple[int, bool]]] = []
+    for row in range(len(pieces)):
+        if done[row]:
+            continue
+        # Walk back to the chain's start, then forward; a closed chain is not merged.
+        first, reverse, seen = row, False, {row}
+        node = ends[row][0]
+        closed = False
+        while node in smooth:
+            (r0, s0), (r1, s1) = at[node]
+            prev, side = (r1, s1) if r0 == first else (r0, s0)
+            if prev in seen:
+                closed = True
+                break
+            seen.add(prev)
+            first, reverse = prev, side == 0  # arriving at its start: walk it backwards
+            node = ends[prev][1] if reverse else ends[prev][0]
+        if closed:
+            done[row] = True
+            chains.append([(row, False)])
+            continue
+        chain = [(first, reverse)]
+        done[first] = True
+        node = ends[first][0] if reverse else ends[first][1]
+        while node in smooth:
+            (r0, s0), (r1, s1) = at[node]
+            current = chain[-1][0]
+            nxt, side = (r1, s1) if r0 == current else (r0, s0)
+            if done[nxt]:
+                break
+            done[nxt] = True
+            chain.append((nxt, side == 1))
+            node = ends[nxt][0] if side == 1 else ends[nxt][1]
+        chains.append(chain)
+    return chains
+
+
+def _fit_chain(chain, ends, polylines, positions, pieces, spacing, width, curves, knot_vector):
+    """(start node, end node, control points, width, stroke ids) of the curve through *chain*,
+    or None when a chain of several pieces cannot be followed within half its width."""
+    parts, nodes = [], []
+    for row, reverse in chain:
+        a, b = ends[row]
+        line = polylines[row][::-1] if reverse else polylines[row]
+        nodes.append((b, a) if reverse else (a, b))
+        parts.append(np.concatenate([positions[nodes[-1][0]][None], line, positions[nodes[-1][1]][None]]))
+    start, end = nodes[0][0], nodes[-1][1]
+    path = np.concatenate(parts)
+    rows = [row for row, _ in chain]
+    lengths = np.array([np.linalg.norm(np.diff(parts[k], axis=0), axis=1).sum() for k in range(len(chain))])
+    w = float(width[pieces[rows[0]][0]]) if len(chain) == 1 else \
+        float(np.average(width[[pieces[r][0] for r in rows]], weights=np.maximum(lengths, 1e-300)))
+    h = float(min(spacing[pieces[r][0]] for r in rows))
+    control = fit_pinned(path[1:-1], positions[start], positions[end], knot_vector, h)
+    if len(chain) > 1:
+        fitted = BSpline(knot_vector, control, 3)(np.linspace(0.0, 1.0, max(4 * len(path), 64)))
+        gap, _ = cKDTree(fitted).query(path)
+        if float(gap.max()) > 0.5 * w:
+            return None
+    strokes = np.unique(np.concatenate([np.asarray(curves.strokes[pieces[r][0]], np.int64) for r in rows]))
+    if len(chain) == 1:
+        strokes = np.asarray(curves.strokes[pieces[rows[0]][0]], np.int64).copy()
+    return start, end, control, w, strokes
 
 
 def _subset(curves: EdgeCurves, rows: np.ndarray) -> EdgeCurves:

@@ -94,11 +94,39 @@ def test_junction_is_where_the_tangent_lines_meet_not_the_mean_of_the_ends():
 def test_nearly_collinear_ends_meet_between_them_not_where_the_lines_cross():
     # the tangent lines cross ~40 W to the left; the regulariser keeps the junction near the ends
     lines = [_seg([-0.2, 0, 0], [-0.5 * W, 0, 0]), _seg([0.5 * W, 0.05 * W, 0], [0.2, 0.1 * W, 0])]
-    net = recover_topology(_curves(lines))
+    net = recover_topology(_curves(lines), continuation_angle=0.0)  # no merge at degree-2 junctions
     j = np.flatnonzero(net.node_kind == JUNCTION)
     assert len(j) == 1 and net.n_curves == 2
     assert np.linalg.norm(net.node_positions[j[0]]) < 1.0 * W
     _assert_ends_on_nodes(net)
+    # by default the two curves continue each other there: one curve, two free ends
+    merged = recover_topology(_curves(lines))
+    assert merged.n_curves == 1 and merged.node_kind.tolist() == [FREE_END, FREE_END]
+    assert sorted(merged.strokes[0].tolist()) == [0, 1, 10, 11]
+    assert np.abs(_spline(merged, 0)(np.linspace(0, 1, 200))[:, 1]).max() < 0.5 * W
+    _assert_ends_on_nodes(merged)
+
+
+def test_an_edge_drawn_as_two_strokes_stopping_short_becomes_one_curve():
+    # a 3-width gap (beyond the 1.5-width connection radius) between facing ends
+    lines = [_seg([-0.2, 0, 0], [-1.5 * W, 0, 0]), _seg([1.5 * W, 0, 0], [0.2, 0, 0])]
+    net = recover_topology(_curves(lines))
+    assert net.n_curves == 1 and len(net.node_kind) == 2
+    np.testing.assert_allclose(np.sort(net.node_positions[:, 0]), [-0.2, 0.2], atol=1e-9)
+    assert recover_topology(_curves(lines), continuation_scale=0.0).n_curves == 2  # off
+    # ends side by side (parallel, not facing) or at a corner do not continue each other
+    side = [_seg([-0.2, 0, 0], [0, 0, 0]), _seg([0.2, 3 * W, 0], [0, 3 * W, 0])]
+    assert recover_topology(_curves(side)).n_curves == 2
+    corner = [_seg([-0.2, 0, 0], [-1.5 * W, 0, 0]), _seg([0, 1.5 * W, 0], [0, 0.2, 0])]
+    assert len(recover_topology(_curves(corner)).node_kind) == 4
+
+
+def test_a_ring_of_arcs_is_not_merged_into_one_curve():
+    # four quarter circles meeting end to end, smoothly: a closed chain stays four curves
+    arcs = [np.stack([np.cos(t), np.sin(t), 0 * t], axis=1) * 0.1
+            for t in (np.linspace(a, a + np.pi / 2, 30) for a in np.arange(4) * np.pi / 2)]
+    net = recover_topology(_curves(arcs))
+    assert net.n_curves == 4 and np.all(net.node_kind == JUNCTION)
 
 
 def test_t_junction_splits_the_crossbar_and_three_curves_meet():
@@ -265,6 +293,8 @@ def test_n_control_points_sets_the_output_spline_size():
     ({"n_control_points": True}, r"expected an integer n_control_points >= 4, got True"),
     ({"regularization": 0.0}, r"expected regularization > 0, got 0.0"),
     ({"min_isolated_length": -1.0}, r"expected min_isolated_length >= 0, got -1.0"),
+    ({"continuation_scale": -1.0}, r"expected continuation_scale >= 0, got -1.0"),
+    ({"continuation_angle": 2.0}, r"expected continuation_angle in \[0, pi/2\], got 2.0"),
 ])
 def test_invalid_parameters_are_rejected(kwargs, match):
     with pytest.raises(ValueError, match=match):

@@ -33,6 +33,8 @@ def recover_topology(
     min_isolated_length: float = 6.0,
     continuation_scale: float = 4.0,
     continuation_angle: float = np.pi / 6,
+    snap_scale: float = 4.0,
+    snap_angle: float = np.pi / 4,
 ) -> CurveNetwork:
     """Join curves that nearly meet at junctions, split curves at T-junctions, refit them.
 
@@ -87,6 +89,13 @@ def recover_topology(
     ``make_lsq_spline``, solved with the B-spline design matrix). Free ends stay where the
     input curve ended.
 
+    **Snapping.** After the junction points are placed, a curve end still free joins the
+    nearest junction within ``snap_scale`` × its width whose direction is within
+    ``snap_angle`` of the end's outward tangent (not the junction at its own other end), and
+    that junction's point is placed again with the added end. Our addition: a third edge that
+    stops 2–4 widths short of a corner where two others met is left out by the 1.5-width
+    radius.
+
     **Merges.** A junction where exactly two curve ends meet, turning by at most
     ``continuation_angle``, is no junction: the chain of curves through such nodes is
     refitted as one curve (its polylines joined through the junction points) with the
@@ -126,6 +135,12 @@ def recover_topology(
     continuation_angle : float, default π / 6
         Largest turn between two curves for a continuation and for merging two curves at a
         junction of degree 2, radians in [0, π / 2] (0: neither).
+    snap_scale : float, default 4.0
+        A free end joins the nearest junction within this × its width that it points at
+        (see **Snapping**), >= 0 (0: never).
+    snap_angle : float, default π / 4
+        Largest angle between a free end's outward tangent and the direction to that
+        junction, radians in (0, π].
     min_isolated_length : float, default 6.0
         Unconnected curves shorter than this × their width are dropped, >= 0 (0 keeps
         all). Our choice: longer than the marks people add among their strokes (a few
@@ -148,6 +163,10 @@ def recover_topology(
         raise ValueError(f"expected continuation_scale >= 0, got {continuation_scale}")
     if not (np.isfinite(continuation_angle) and 0 <= continuation_angle <= np.pi / 2):
         raise ValueError(f"expected continuation_angle in [0, pi/2], got {continuation_angle}")
+    if not (np.isfinite(snap_scale) and snap_scale >= 0):
+        raise ValueError(f"expected snap_scale >= 0, got {snap_scale}")
+    if not (np.isfinite(snap_angle) and 0 < snap_angle <= np.pi):
+        raise ValueError(f"expected snap_angle in (0, pi], got {snap_angle}")
     c_count = curves.n_curves
     width = np.asarray(curves.width, dtype=np.float64)
     if not np.all(np.isfinite(width) & (width > 0)):
@@ -175,6 +194,7 @@ def recover_topology(
                 samples_per_width=samples_per_width, endpoint_fraction=endpoint_fraction,
                 n_control_points=n_control_points, regularization=regularization, min_isolated_length=0.0,
                 continuation_scale=continuation_scale, continuation_angle=continuation_angle,
+                snap_scale=snap_scale, snap_angle=snap_angle,
             )
             return dataclasses.replace(network, dropped=dropped)
 
@@ -249,14 +269,21 @@ def recover_topology(
                 terms[node].append((spline(u), spline(u, nu=1), float(width[c])))
             else:
                 positions[node] = spline(u)
+    def place(node: int) -> None:
+        points = np.array([t[0] for t in terms[node]])
+        scale = min(t[2] for t in terms[node])
+        reach = float(np.linalg.norm(points - points.mean(axis=0), axis=1).max()) / scale
+        positions[node], _ = junction_point(
+            points, np.array([t[1] for t in terms[node]]), scale, regularization, reach + 2.0 * radius_scale,
+        )
+
     for node in range(n_nodes):
         if kinds[node] == JUNCTION:
-            points = np.array([t[0] for t in terms[node]])
-            scale = min(t[2] for t in terms[node])
-            reach = float(np.linalg.norm(points - points.mean(axis=0), axis=1).max()) / scale
-            positions[node], _ = junction_point(
-                points, np.array([t[1] for t in terms[node]]), scale, regularization, reach + 2.0 * radius_scale,
-            )
+            place(node)
+    if snap_scale > 0 and JUNCTION in kinds:
+        for node in _snap_free_ends(pieces, sampled, width, positions, kinds, node_of_slot, constrained, terms,
+                                    snap_scale, snap_angle):
+            place(node)
 
     # Polyline of every piece between its nodes: trimmed at a constrained end to the sample
     # nearest the junction, which is prepended / appended (an extension).
@@ -298,6 +325,41 @@ def recover_topology(
         width=np.array([r[3] for r in rows], np.float64),
         strokes=Ragged.from_list([r[4] for r in rows], dtype=np.int64),
     )
+
+
+def _snap_free_ends(pieces, sampled, width, positions, kinds, node_of_slot, constrained, terms, scale: float,
+                    angle: float) -> set[int]:
+    """Attach free curve ends to the nearest junction within ``scale × w`` they point at.
+
+    Updates *node_of_slot*, *constrained* and *terms* in place (private working arrays of
+    :func:`recover_topology`) and returns the junctions that gained an end.
+    """
+    junctions = np.flatnonzero(np.asarray(kinds) == JUNCTION)
+    tree = cKDTree(positions[junctions])
+    cos = np.cos(angle)
+    changed: set[int] = set()
+    for c, ua, ub, sa, sb in pieces:
+        spline = sampled.splines[c]
+        for u, slot, other, sign in ((ua, sa, sb, -1.0), (ub, sb, sa, 1.0)):
+            if constrained[slot]:
+                continue
+            p, t = spline(u), spline(u, nu=1)
+            outward = sign * t / max(float(np.linalg.norm(t)), 1e-300)
+            best, best_d = -1, np.inf
+            for k in tree.query_ball_point(p, scale * float(width[c])):
+                node = int(junctions[k])
+                gap = positions[node] - p
+                d = float(np.linalg.norm(gap))
+                if node == node_of_slot[other] or (d > 0 and float(outward @ gap) < cos * d):
+                    continue  # its own other end, or a junction the end does not point at
+                if d < best_d:
+                    best, best_d = node, d
+            if best >= 0:
+                node_of_slot[slot] = best
+                constrained[slot] = True
+                terms[best].append((p, t, float(width[c])))
+                changed.add(best)
+    return changed
 
 
 def _continuations(sampled, width: np.ndarray, conn_slot: np.ndarray, scale: float, angle: float) -> np.ndarray:

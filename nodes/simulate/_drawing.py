@@ -19,6 +19,9 @@ from .style import Style
 VIEW_ATTEMPTS = 8
 #: |cos| of the incidence angle below which a ray grazes the canvas (about 78 degrees).
 GRAZING_COS = 0.2
+#: A sample landing farther than this × the sketch scale from the point the pen aimed at (the
+#: ray hit another part of the canvas first) counts against the viewpoint.
+OFF_TARGET = 0.005
 
 
 @dataclass
@@ -72,8 +75,10 @@ def draw_on_canvas(
     """Lift a tablet path to 3D as MR.Sketch does: rays from the camera onto the canvas.
 
     ``uv`` is in the coordinates of ``home`` (the face's own canvas); the rays are cast onto
-    ``drawn_on`` (the same surface, possibly another canvas placed on it). Samples whose ray
-    misses the canvas are lost, like pen samples off the canvas; None if fewer than 2 remain.
+    ``drawn_on`` (the same surface, possibly another canvas placed on it). Of up to
+    :data:`VIEW_ATTEMPTS` viewpoints the first with no grazing and no missing ray is used, else
+    the one with the fewest; samples whose ray misses the canvas are lost, like pen samples
+    off the canvas; None if fewer than 2 remain.
     """
     targets, target_normals = canvas_point(uv, home.type, home.transform, cube_side=cube_side[0], cube_sign=cube_side[1])
     best = None
@@ -82,12 +87,15 @@ def draw_on_canvas(
         points, normals, hit = cast_onto_canvas(camera, targets, drawn_on.type, drawn_on.transform)
         rays = targets[hit] - camera
         incidence = np.abs(np.einsum("ij,ij->i", rays, normals[hit])) / np.linalg.norm(rays, axis=1)
-        grazing = int(np.count_nonzero(incidence < GRAZING_COS))
-        if best is None or grazing < best[0]:
-            best = (grazing, camera, points, normals, hit)
         # nobody draws on a surface seen edge-on (e.g. the cube side next to the drawn edge, where
-        # the pen's tremor makes the rays skid metres along it): the designer moves the viewpoint
-        if grazing == 0:
+        # the pen's tremor makes the rays skid metres along it), nor keeps a stroke that runs off
+        # the canvas (an edge on the canvas's silhouette seen from the wrong side loses most of
+        # its samples) or lands on another part of it: the designer moves the viewpoint
+        far = np.linalg.norm(points[hit] - targets[hit], axis=1) > OFF_TARGET * scale  # landed elsewhere
+        bad = int(np.count_nonzero(incidence < GRAZING_COS)) + int(np.count_nonzero(~hit)) + int(np.count_nonzero(far))
+        if best is None or bad < best[0]:
+            best = (bad, camera, points, normals, hit)
+        if bad == 0:
             break
     _, camera, points, normals, hit = best
     if hit.sum() < 2:

@@ -121,6 +121,20 @@ def test_an_edge_drawn_as_two_strokes_stopping_short_becomes_one_curve():
     assert len(recover_topology(_curves(corner)).node_kind) == 4
 
 
+def test_an_end_stopping_short_of_a_corner_snaps_to_its_junction():
+    # an L meeting at the origin, and a third edge along z stopping 3 widths short of it
+    lines = [_seg([0.2, 0, 0], [0, 0, 0]), _seg([0, 0, 0], [0, 0.2, 0]), _seg([0, 0, 0.2], [0, 0, 3 * W])]
+    net = recover_topology(_curves(lines))
+    j = np.flatnonzero(net.node_kind == JUNCTION)
+    assert len(j) == 1 and _degree(net)[j[0]] == 3 and len(net.node_kind) == 4
+    assert np.linalg.norm(net.node_positions[j[0]]) < 0.5 * W
+    _assert_ends_on_nodes(net)
+    assert len(recover_topology(_curves(lines), snap_scale=0.0).node_kind) == 5  # off: a free end stays
+    # an end passing by the corner, pointing away from it, is not snapped
+    away = lines[:2] + [_seg([3 * W, 0.2, 3 * W], [3 * W, 0.1, 3 * W])]
+    assert np.sum(recover_topology(_curves(away)).node_kind == FREE_END) == 4
+
+
 def test_a_ring_of_arcs_is_not_merged_into_one_curve():
     # four quarter circles meeting end to end, smoothly: a closed chain stays four curves
     arcs = [np.stack([np.cos(t), np.sin(t), 0 * t], axis=1) * 0.1
@@ -295,6 +309,8 @@ def test_n_control_points_sets_the_output_spline_size():
     ({"min_isolated_length": -1.0}, r"expected min_isolated_length >= 0, got -1.0"),
     ({"continuation_scale": -1.0}, r"expected continuation_scale >= 0, got -1.0"),
     ({"continuation_angle": 2.0}, r"expected continuation_angle in \[0, pi/2\], got 2.0"),
+    ({"snap_scale": -1.0}, r"expected snap_scale >= 0, got -1.0"),
+    ({"snap_angle": 0.0}, r"expected snap_angle in \(0, pi\], got 0.0"),
 ])
 def test_invalid_parameters_are_rejected(kwargs, match):
     with pytest.raises(ValueError, match=match):

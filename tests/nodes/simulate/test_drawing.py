@@ -26,3 +26,16 @@ def test_a_stroke_along_a_cube_edge_does_not_skid_over_the_next_side(seed):
     assert _length(drawn.positions) < 1.5 * _length(uv)
     assert np.abs(drawn.positions[:, 1]).max() <= 1.0 + 1e-9  # on the cube
     assert (drawn.positions[:, 1] > 0.5).all()  # near the drawn side, not far back on the top
+
+
+def test_the_viewpoint_is_chosen_so_that_a_stroke_along_a_cube_edge_stays_on_the_canvas():
+    # over seeds, the stroke along the edge keeps most of its samples: among the viewpoints
+    # tried, one from which rays passing just outside the side still hit the cube is chosen
+    kept = []
+    for seed in range(12):
+        rng = np.random.default_rng(seed)
+        u = np.linspace(-0.9, 0.9, 200)
+        uv = np.column_stack([u, 1.0 + 0.01 * np.sin(3 * u + seed) + rng.normal(0, 0.002, len(u))])
+        drawn = draw_on_canvas(uv, np.linspace(0, 1, len(u)), CUBE, CUBE, 0, rng, 2.0, (1, 1.0))
+        kept.append(len(drawn.positions) / len(uv))
+    assert np.median(kept) == 1.0 and np.mean(kept) > 0.85  # (before: about half lost, median 0.55)

@@ -95,16 +95,14 @@ def cluster_shape_strokes(
         (0.5 inkWidth), longer than the overlap of two strokes that only meet at a junction
         (an end overshooting by up to about a width, plus the 1.5-width radius), so
         strokes of two edges meeting at a small angle or continuing each other through a
-        vertex are not scored as one edge. On mrsketch47 (predicted types): ARI 0.73 with 2,
-        0.85 with 8, 0.83 with 12.
+        vertex are not scored as one edge (``s2s sweep`` over it measures the effect).
     knee_min_span : float, default 0.1
         Minimum rise (distance units) of the 1-NN curve for its knee to be used.
     fan_coverage : float, default 0.5
         A matching sequence at one end of both strokes, which both leave the same way, is a
         fan (ignored) when it holds fewer than this fraction of either stroke's points, in
         [0, 1] (0: never). Our choice: 0.5 — two partial over-sketches of an edge from one
-        vertex share at least the shorter one's half. On mrsketch47: ARI 0.876 (0) →
-        0.889 (0.5); the apex pavilion P01_03 0.06 → 0.61.
+        vertex share at least the shorter one's half.
 
     Returns
     -------

@@ -125,8 +125,7 @@ def preprocess_shape_strokes(
         Cut a stroke where it turns by more than this over ``corner_window`` on either side,
         in (0, π] (π: never). Our choice: π / 5 (36°), below the 90° corners of boxes and the
         shallower ones of roofs, above the turn over the window of a curve of radius 6.4
-        inkWidths (13 cm at 2 cm ink). On mrsketch47, π / 5 against π / 4: edge F1 0.825
-        against 0.810, stroke ARI 0.876 against 0.868.
+        inkWidths (13 cm at 2 cm ink).
     corner_window : float
         Arc length of the chords of the corner test, × inkWidth, > 0. Our choice: 2.0 (longer
         than the ink blob of a corner, short against an edge).

@@ -31,6 +31,7 @@ def recover_topology(
     n_control_points: int = 4,
     regularization: float = 1e-3,
     min_isolated_length: float = 6.0,
+    min_spur_length: float = 10.0,
     continuation_scale: float = 4.0,
     continuation_angle: float = np.pi / 6,
     snap_scale: float = 4.0,
@@ -105,7 +106,10 @@ def recover_topology(
 
     **Marks.** A curve without any connection and shorter than ``min_isolated_length`` ×
     its width is left out of the network (listed in ``dropped``): a dot, tick or hatch
-    the classifier called Shape (it knows only Shape and Scribble), not an edge. Our
+    the classifier called Shape (it knows only Shape and Scribble), not an edge. So is a
+    *spur*, a curve with exactly one connection shorter than ``min_spur_length`` × its
+    width: a piece of a Scribble zig-zag called Shape, or a remnant next to an edge, which
+    would otherwise split the edge it touches (T-junction) and add a free end. Our
     addition; the paper builds a curve from every cluster.
 
     **Output.** Nodes are numbered by first appearance over curve ends (curve 0 start,
@@ -145,6 +149,10 @@ def recover_topology(
         Unconnected curves shorter than this × their width are dropped, >= 0 (0 keeps
         all). Our choice: longer than the marks people add among their strokes (a few
         widths) and shorter than an edge worth drawing.
+    min_spur_length : float, default 10.0
+        Curves with one connection shorter than this × their width are dropped, >= 0 (0
+        keeps all). Our choice: 20 cm at 2 cm ink; an edge that short ending in the air is
+        rare in a building.
 
     Returns
     -------
@@ -159,6 +167,8 @@ def recover_topology(
     _check_parameters(radius_scale, samples_per_width, endpoint_fraction, n_control_points, regularization)
     if not (np.isfinite(min_isolated_length) and min_isolated_length >= 0):
         raise ValueError(f"expected min_isolated_length >= 0, got {min_isolated_length}")
+    if not (np.isfinite(min_spur_length) and min_spur_length >= 0):
+        raise ValueError(f"expected min_spur_length >= 0, got {min_spur_length}")
     if not (np.isfinite(continuation_scale) and continuation_scale >= 0):
         raise ValueError(f"expected continuation_scale >= 0, got {continuation_scale}")
     if not (np.isfinite(continuation_angle) and 0 <= continuation_angle <= np.pi / 2):
@@ -180,19 +190,22 @@ def recover_topology(
     spacing = width / samples_per_width
     sampled = sample_curves(knots, control, spacing)
     pairs, samples = find_connections(sampled, width, radius_scale)
-    if min_isolated_length > 0 and c_count:
-        connected = np.zeros(c_count, bool)
-        connected[pairs.ravel()] = True
-        mark = ~connected & (sampled.length < min_isolated_length * width)
+    if (min_isolated_length > 0 or min_spur_length > 0) and c_count:
+        n_connections = np.bincount(pairs.ravel(), minlength=c_count)
+        mark = ((n_connections == 0) & (sampled.length < min_isolated_length * width)) | \
+            ((n_connections == 1) & (sampled.length < min_spur_length * width))
         if mark.any():
             # Dropping unconnected curves changes no connection: build the network without them.
-            dropped = tuple(f"curve {c} (strokes {np.asarray(curves.strokes[c]).tolist()}): unconnected and "
-                            f"{sampled.length[c]:.3g} m long, under {min_isolated_length:g} widths"
+            dropped = tuple(f"curve {c} (strokes {np.asarray(curves.strokes[c]).tolist()}): "
+                            f"{'unconnected' if n_connections[c] == 0 else 'a spur (one connection)'} and "
+                            f"{sampled.length[c]:.3g} m long, under "
+                            f"{min_isolated_length if n_connections[c] == 0 else min_spur_length:g} widths"
                             for c in np.flatnonzero(mark))
             network = recover_topology(
                 _subset(curves, np.flatnonzero(~mark)), radius_scale=radius_scale,
                 samples_per_width=samples_per_width, endpoint_fraction=endpoint_fraction,
                 n_control_points=n_control_points, regularization=regularization, min_isolated_length=0.0,
+                min_spur_length=0.0,
                 continuation_scale=continuation_scale, continuation_angle=continuation_angle,
                 snap_scale=snap_scale, snap_angle=snap_angle,
             )

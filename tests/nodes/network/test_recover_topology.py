@@ -239,9 +239,15 @@ def test_short_unconnected_marks_are_dropped_and_listed():
     assert len(net.dropped) == 1 and net.dropped[0].startswith("curve 2 (strokes [20, 21]): unconnected")
     assert recover_topology(_curves(lines), min_isolated_length=0.0).n_curves == 4
     assert recover_topology(_curves(lines), min_isolated_length=10.0).n_curves == 2
-    # a short curve that touches the network stays
+    # a short curve touching the network at one end is a spur: dropped below min_spur_length
     touching = lines[:2] + [_seg([0.2 + 0.5 * W, 0.1, 0], [0.2 + 4 * W, 0.1, 0])]
-    assert recover_topology(_curves(touching)).n_curves == 4  # the L's leg split at the T
+    spur = recover_topology(_curves(touching))
+    assert spur.n_curves == 2 and "a spur (one connection)" in spur.dropped[0]
+    assert recover_topology(_curves(touching), min_spur_length=0.0).n_curves == 4  # kept: the leg split at the T
+    # a short curve between two curves (two connections) stays
+    bridge = [_seg([0, 0, 0], [0, 0.2, 0]), _seg([6 * W, 0, 0], [6 * W, 0.2, 0]),
+              _seg([0.5 * W, 0.1, 0], [5.5 * W, 0.1, 0])]
+    assert recover_topology(_curves(bridge)).n_curves == 5
 
 
 def test_overshooting_end_is_trimmed_to_the_junction():
@@ -310,6 +316,7 @@ def test_n_control_points_sets_the_output_spline_size():
     ({"continuation_scale": -1.0}, r"expected continuation_scale >= 0, got -1.0"),
     ({"continuation_angle": 2.0}, r"expected continuation_angle in \[0, pi/2\], got 2.0"),
     ({"snap_scale": -1.0}, r"expected snap_scale >= 0, got -1.0"),
+    ({"min_spur_length": -1.0}, r"expected min_spur_length >= 0, got -1.0"),
     ({"snap_angle": 0.0}, r"expected snap_angle in \(0, pi\], got 0.0"),
 ])
 def test_invalid_parameters_are_rejected(kwargs, match):

@@ -104,6 +104,7 @@ def cassie_networks(directory: Path, *, radius: float = 0.02) -> list[dict[str, 
     from nodes.classify.stroke_types import StrokeTypes
     from nodes.network.cluster_shape_strokes import cluster_shape_strokes
     from nodes.network.consolidate_clusters import consolidate_clusters
+    from nodes.network.curve_network import JUNCTION
     from nodes.network.graph_junction_recall import graph_junction_recall
     from nodes.network.preprocess_shape_strokes import preprocess_shape_strokes
     from nodes.network.recover_topology import recover_topology
@@ -127,7 +128,7 @@ def cassie_networks(directory: Path, *, radius: float = 0.02) -> list[dict[str, 
         row: dict[str, Any] = {
             "sketch": path.stem, "strokes": n, "pieces": strokes.n_strokes, "clusters": clusters.n_clusters,
             "curves": network.n_curves, "nodes": len(network.node_kind),
-            "junctions": int(np.sum(network.node_kind == 1)), "seconds": round(time.perf_counter() - started, 3),
+            "junctions": int(np.sum(network.node_kind == JUNCTION)), "seconds": round(time.perf_counter() - started, 3),
         }
         graph_file = directory / "sketch_graph" / f"{path.stem}.json"
         if graph_file.exists():

@@ -15,6 +15,8 @@ import numpy as np
 
 from nodes.tolerance import ZERO_LENGTH
 
+from ._arc import stroke_arc
+
 
 def corner_splits(p: np.ndarray, owner: np.ndarray, n: int, window: np.ndarray, angle: float,
                   min_piece: np.ndarray) -> list[np.ndarray]:
@@ -49,12 +51,7 @@ def corner_splits(p: np.ndarray, owner: np.ndarray, n: int, window: np.ndarray, 
     out = [np.zeros(0, np.int64) for _ in range(n)]
     if len(p) < 3:
         return out
-    first = np.concatenate([[True], owner[1:] != owner[:-1]])
-    d = np.linalg.norm(np.diff(p, axis=0), axis=1)
-    d = np.concatenate([[0.0], np.where(first[1:], 0.0, d)])
-    total_cum = np.cumsum(d)
-    start = np.maximum.accumulate(np.where(first, np.arange(len(d)), 0))
-    arc = total_cum - total_cum[start]
+    _, arc = stroke_arc(p, owner)
     length = np.zeros(n)
     np.maximum.at(length, owner, arc)
     # One non-decreasing arc over all strokes (a unit gap between strokes) for np.interp.

@@ -1,4 +1,4 @@
-"""Y-junction splitting and diameter-path ordering on a spanning tree of thinned points.
+"""Y-junction splitting of a spanning tree of thinned points, and ordering of its parts.
 
 Private helpers of :func:`~nodes.network.consolidate_clusters.consolidate_clusters`.
 Written by hand: scipy gives traversals and shortest paths, not branch lengths or splits.

@@ -234,10 +234,12 @@ def _directional_score(a: np.ndarray, b: np.ndarray, p_a: np.ndarray, p_b: np.nd
     key = np.unique(run_of_pair * (len(t_b) + 1) + b)
     run_b, point_b = np.divmod(key, len(t_b) + 1)
     # Where each run lies on both strokes: its first/last point on i, on j.
-    first_a = np.full(n_runs, len(t_a)); last_a = np.full(n_runs, -1)
-    np.minimum.at(first_a, run_of_matched, matched); np.maximum.at(last_a, run_of_matched, matched)
-    first_b = np.full(n_runs, len(t_b)); last_b = np.full(n_runs, -1)
-    np.minimum.at(first_b, run_b, point_b); np.maximum.at(last_b, run_b, point_b)
+    first_a, last_a = np.full(n_runs, len(t_a)), np.full(n_runs, -1)
+    np.minimum.at(first_a, run_of_matched, matched)
+    np.maximum.at(last_a, run_of_matched, matched)
+    first_b, last_b = np.full(n_runs, len(t_b)), np.full(n_runs, -1)
+    np.minimum.at(first_b, run_b, point_b)
+    np.maximum.at(last_b, run_b, point_b)
     count_b = np.bincount(run_b, minlength=n_runs)
     end_a, end_b = len(t_a) - 1, len(t_b) - 1
     # A run holding exactly one end of each stroke, which both strokes leave in the same

@@ -18,6 +18,7 @@ from ._matching import (
     resample_polyline,
     sample_curve,
 )
+from ._splines import checked_splines
 from .curve_network import CurveNetwork
 from .preprocessed_strokes import PreprocessedStrokes
 from .shape_clusters import ShapeClusters
@@ -130,12 +131,7 @@ def evaluate_network(
     if not np.all(np.isfinite(width) & (width > 0)):
         raise ValueError(f"expected positive finite curve widths, got {width[~(np.isfinite(width) & (width > 0))][:3]}")
     c_count, n_nodes = network.n_curves, len(network.node_positions)
-    knots = [np.asarray(network.knots[c], np.float64) for c in range(c_count)]
-    control = [np.asarray(network.control_points[c], np.float64) for c in range(c_count)]
-    for c, (t, p) in enumerate(zip(knots, control)):
-        if t.ndim != 1 or len(t) < 8 or p.shape != (len(t) - 4, 3) or not np.all(np.isfinite(p)):
-            raise ValueError(f"curve {c}: expected knots (n >= 8,) and finite control points (n − 4, 3), "
-                             f"got knots {t.shape} and control points {p.shape}")
+    knots, control = checked_splines(network.knots, network.control_points)
     tau = float(tau_scale * np.median(ink))
     gt_edges = [np.asarray(gt.edges[e], np.float64).reshape(-1, 3) for e in range(gt.n_edges)]
     if any(len(e) == 0 for e in gt_edges):

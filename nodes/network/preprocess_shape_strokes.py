@@ -65,6 +65,7 @@ from nodes.sketch.model import SHAPE, Sketch
 from nodes.tolerance import ZERO_LENGTH
 from s2s_graph.artifacts import Ragged
 
+from ._arc import stroke_arc
 from ._corners import corner_splits
 from .preprocessed_strokes import PreprocessedStrokes
 
@@ -275,11 +276,8 @@ def _redundancy_filter(p: np.ndarray, owner: np.ndarray, step: np.ndarray) -> np
     keep = np.ones(len(p), bool)
     if len(p) == 0:
         return keep
-    first = np.concatenate([[True], owner[1:] != owner[:-1]])
+    first, arc = stroke_arc(p, owner)
     last = np.concatenate([owner[1:] != owner[:-1], [True]])
-    d = np.linalg.norm(np.diff(p, axis=0), axis=1)
-    d = np.concatenate([[0.0], np.where(first[1:], 0.0, d)])
-    arc = _segmented_cumsum(d, first)
     h = step[owner]
     positive = h > 0
     bins = np.where(positive, np.floor(np.divide(arc, h, out=np.zeros_like(arc), where=positive)), arc)
@@ -303,14 +301,11 @@ def _redundancy_filter(p: np.ndarray, owner: np.ndarray, step: np.ndarray) -> np
 def _trim_hooks(p: np.ndarray, owner: np.ndarray, n: int, width: np.ndarray, hook_length: float,
                 hook_angle: float) -> np.ndarray:
     """(V,) bool: vertices left after trimming an end hook at either end of each stroke."""
-    first = np.concatenate([[True], owner[1:] != owner[:-1]])
+    _, arc = stroke_arc(p, owner)
     bounds = np.searchsorted(owner, np.arange(n + 1))
     present = bounds[1:] > bounds[:-1]
     f = np.where(present, bounds[:-1], 0)
     l_ = np.where(present, bounds[1:] - 1, 0)
-    d = np.linalg.norm(np.diff(p, axis=0), axis=1)
-    d = np.concatenate([[0.0], np.where(first[1:], 0.0, d)])
-    arc = _segmented_cumsum(d, first)
     total = np.zeros(n)
     total[present] = arc[l_[present]]
     # Global non-decreasing arc (strokes one after the other) for one searchsorted over all.
@@ -349,13 +344,6 @@ def _trim_hooks(p: np.ndarray, owner: np.ndarray, n: int, width: np.ndarray, hoo
         else:
             hi_cut[strokes] = c[hooked]
     return (j >= lo_cut[owner]) & (j <= hi_cut[owner])
-
-
-def _segmented_cumsum(d: np.ndarray, first: np.ndarray) -> np.ndarray:
-    """Cumulative sum of *d* restarting at 0 at every *first* element (d is 0 there)."""
-    total = np.cumsum(d)
-    start = np.maximum.accumulate(np.where(first, np.arange(len(d)), 0))
-    return total - total[start]
 
 
 # --------------------------------------------------------------------------- spline

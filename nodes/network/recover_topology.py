@@ -5,19 +5,18 @@ import dataclasses
 
 import numpy as np
 from scipy import sparse
-from scipy.interpolate import BSpline
 from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
 
 from s2s_graph.artifacts import Ragged
 
+from ._joins import continuations, fit_chain, merge_chains, snap_free_ends
 from ._junctions import (
     clamped_knots,
     find_connections,
-    fit_pinned,
     junction_point,
     sample_curves,
 )
+from ._splines import checked_splines
 from .curve_network import FREE_END, JUNCTION, CurveNetwork
 from .edge_curves import EdgeCurves
 
@@ -115,7 +114,9 @@ def recover_topology(
     **Output.** Nodes are numbered by first appearance over curve ends (curve 0 start,
     curve 0 end, curve 1 start, …) and then split points; curves keep the input order,
     the pieces of a split curve in parameter order, each keeping its curve's width and
-    stroke ids.
+    stroke ids; a merged chain takes the place of its first piece, with the union of its
+    pieces' stroke ids and their length-weighted mean width. Nodes no curve ends at (merged
+    junctions, snapped free ends) are left out.
 
     Parameters
     ----------
@@ -181,12 +182,7 @@ def recover_topology(
     width = np.asarray(curves.width, dtype=np.float64)
     if not np.all(np.isfinite(width) & (width > 0)):
         raise ValueError(f"expected positive finite widths, got {width[~(np.isfinite(width) & (width > 0))][:3]}")
-    knots = [np.asarray(curves.knots[c], np.float64) for c in range(c_count)]
-    control = [np.asarray(curves.control_points[c], np.float64) for c in range(c_count)]
-    for c, (t, p) in enumerate(zip(knots, control)):
-        if t.ndim != 1 or len(t) < 8 or p.shape != (len(t) - 4, 3) or not np.all(np.isfinite(p)):
-            raise ValueError(f"curve {c}: expected knots (n >= 8,) and finite control points (n − 4, 3), "
-                             f"got knots {t.shape} and control points {p.shape}")
+    knots, control = checked_splines(curves.knots, curves.control_points)
     spacing = width / samples_per_width
     sampled = sample_curves(knots, control, spacing)
     pairs, samples = find_connections(sampled, width, radius_scale)
@@ -245,7 +241,7 @@ def recover_topology(
                 conn_slot[k, side] = slot
     n_slots = 2 * c_count + len(split_u)
     if continuation_scale > 0 and continuation_angle > 0 and c_count > 1:
-        extra = _continuations(sampled, width, conn_slot, continuation_scale, continuation_angle)
+        extra = continuations(sampled, width, conn_slot, continuation_scale, continuation_angle)
         conn_slot = np.concatenate([conn_slot, extra]) if len(extra) else conn_slot
     graph = sparse.csr_matrix((np.ones(len(conn_slot)), (conn_slot[:, 0], conn_slot[:, 1])), shape=(n_slots, n_slots))
     _, component = connected_components(graph, directed=False)
@@ -294,7 +290,7 @@ def recover_topology(
         if kinds[node] == JUNCTION:
             place(node)
     if snap_scale > 0 and JUNCTION in kinds:
-        for node in _snap_free_ends(pieces, sampled, width, positions, kinds, node_of_slot, constrained, terms,
+        for node in snap_free_ends(pieces, sampled, width, positions, kinds, node_of_slot, constrained, terms,
                                     snap_scale, snap_angle):
             place(node)
 
@@ -315,12 +311,12 @@ def recover_topology(
         polylines.append(points[k0 : k1 + 1])
     ends = [(int(node_of_slot[sa]), int(node_of_slot[sb])) for _, _, _, sa, sb in pieces]
     knot_vector = clamped_knots(n_control_points)
-    chains = _merge_chains(pieces, ends, kinds, sampled, continuation_angle)
+    chains = merge_chains(pieces, ends, kinds, sampled, continuation_angle)
     rows: list[tuple[int, int, np.ndarray, float, np.ndarray]] = []  # start, end, control, width, strokes
     for chain in chains:
-        fitted = _fit_chain(chain, ends, polylines, positions, pieces, spacing, width, curves, knot_vector)
+        fitted = fit_chain(chain, ends, polylines, positions, pieces, spacing, width, curves, knot_vector)
         if fitted is None:  # the merged curve cannot follow the chain: its pieces stay curves
-            rows.extend(_fit_chain([step], ends, polylines, positions, pieces, spacing, width, curves, knot_vector)
+            rows.extend(fit_chain([step], ends, polylines, positions, pieces, spacing, width, curves, knot_vector)
                         for step in chain)
         else:
             rows.append(fitted)
@@ -338,167 +334,6 @@ def recover_topology(
         width=np.array([r[3] for r in rows], np.float64),
         strokes=Ragged.from_list([r[4] for r in rows], dtype=np.int64),
     )
-
-
-def _snap_free_ends(pieces, sampled, width, positions, kinds, node_of_slot, constrained, terms, scale: float,
-                    angle: float) -> set[int]:
-    """Attach free curve ends to the nearest junction within ``scale × w`` they point at.
-
-    Updates *node_of_slot*, *constrained* and *terms* in place (private working arrays of
-    :func:`recover_topology`) and returns the junctions that gained an end.
-    """
-    junctions = np.flatnonzero(np.asarray(kinds) == JUNCTION)
-    tree = cKDTree(positions[junctions])
-    cos = np.cos(angle)
-    changed: set[int] = set()
-    for c, ua, ub, sa, sb in pieces:
-        spline = sampled.splines[c]
-        for u, slot, other, sign in ((ua, sa, sb, -1.0), (ub, sb, sa, 1.0)):
-            if constrained[slot]:
-                continue
-            p, t = spline(u), spline(u, nu=1)
-            outward = sign * t / max(float(np.linalg.norm(t)), 1e-300)
-            best, best_d = -1, np.inf
-            for k in tree.query_ball_point(p, scale * float(width[c])):
-                node = int(junctions[k])
-                gap = positions[node] - p
-                d = float(np.linalg.norm(gap))
-                if node == node_of_slot[other] or (d > 0 and float(outward @ gap) < cos * d):
-                    continue  # its own other end, or a junction the end does not point at
-                if d < best_d:
-                    best, best_d = node, d
-            if best >= 0:
-                node_of_slot[slot] = best
-                constrained[slot] = True
-                terms[best].append((p, t, float(width[c])))
-                changed.add(best)
-    return changed
-
-
-def _continuations(sampled, width: np.ndarray, conn_slot: np.ndarray, scale: float, angle: float) -> np.ndarray:
-    """(k, 2) end-slot pairs of free ends that face each other within ``scale × min(w)``."""
-    c_count = len(width)
-    taken = np.zeros(2 * c_count, bool)
-    taken[conn_slot[(conn_slot >= 0) & (conn_slot < 2 * c_count)]] = True
-    free = np.flatnonzero(~taken)
-    if len(free) < 2:
-        return np.zeros((0, 2), np.int64)
-    curve, side = free // 2, free % 2
-    position = np.array([sampled.splines[c](float(e)) for c, e in zip(curve, side)])
-    derivative = np.array([sampled.splines[c](float(e), nu=1) for c, e in zip(curve, side)])
-    outward = derivative * np.where(side == 1, 1.0, -1.0)[:, None]
-    norm = np.linalg.norm(outward, axis=1)
-    outward = outward / np.where(norm > 0, norm, 1.0)[:, None]
-    pairs = cKDTree(position).query_pairs(scale * float(width.max()), output_type="ndarray")
-    cos = np.cos(angle)
-    candidates = []
-    for i, j in pairs:
-        if curve[i] == curve[j]:
-            continue
-        gap = position[j] - position[i]
-        d = float(np.linalg.norm(gap))
-        if d >= scale * min(width[curve[i]], width[curve[j]]):
-            continue
-        facing = float(outward[i] @ outward[j]) <= -cos
-        if d > 0:
-            facing &= float(outward[i] @ gap) >= cos * d and float(-outward[j] @ gap) >= cos * d
-        if facing:
-            candidates.append((d, int(free[i]), int(free[j])))
-    out, used = [], set()
-    for _, a, b in sorted(candidates):
-        if a not in used and b not in used:
-            used.update((a, b))
-            out.append((a, b))
-    return np.array(out, np.int64).reshape(-1, 2)
-
-
-def _merge_chains(pieces, ends, kinds, sampled, angle: float) -> list[list[tuple[int, bool]]]:
-    """Pieces grouped into chains through junctions of degree 2 that turn by <= *angle*.
-
-    Each chain is a list of (piece, reversed) from one end node to the other; closed chains
-    and everything else are single pieces.
-    """
-    at: dict[int, list[tuple[int, int]]] = {}
-    for row, (a, b) in enumerate(ends):
-        at.setdefault(a, []).append((row, 0))
-        at.setdefault(b, []).append((row, 1))
-    smooth = set()
-    if angle > 0:
-        cos = np.cos(angle)
-        for node, incident in at.items():
-            if kinds[node] != JUNCTION or len(incident) != 2 or incident[0][0] == incident[1][0]:
-                continue
-            directions = []
-            for row, side in incident:
-                c, ua, ub = pieces[row][:3]
-                d = sampled.splines[c](ub if side else ua, nu=1) * (-1.0 if side else 1.0)  # into the piece
-                directions.append(d / max(float(np.linalg.norm(d)), 1e-300))
-            if float(directions[0] @ directions[1]) <= -cos:
-                smooth.add(node)
-    done = np.zeros(len(pieces), bool)
-    chains: list[list[tuple[int, bool]]] = []
-    for row in range(len(pieces)):
-        if done[row]:
-            continue
-        # Walk back to the chain's start, then forward; a closed chain is not merged.
-        first, reverse, seen = row, False, {row}
-        node = ends[row][0]
-        closed = False
-        while node in smooth:
-            (r0, s0), (r1, s1) = at[node]
-            prev, side = (r1, s1) if r0 == first else (r0, s0)
-            if prev in seen:
-                closed = True
-                break
-            seen.add(prev)
-            first, reverse = prev, side == 0  # arriving at its start: walk it backwards
-            node = ends[prev][1] if reverse else ends[prev][0]
-        if closed:
-            done[row] = True
-            chains.append([(row, False)])
-            continue
-        chain = [(first, reverse)]
-        done[first] = True
-        node = ends[first][0] if reverse else ends[first][1]
-        while node in smooth:
-            (r0, s0), (r1, s1) = at[node]
-            current = chain[-1][0]
-            nxt, side = (r1, s1) if r0 == current else (r0, s0)
-            if done[nxt]:
-                break
-            done[nxt] = True
-            chain.append((nxt, side == 1))
-            node = ends[nxt][0] if side == 1 else ends[nxt][1]
-        chains.append(chain)
-    return chains
-
-
-def _fit_chain(chain, ends, polylines, positions, pieces, spacing, width, curves, knot_vector):
-    """(start node, end node, control points, width, stroke ids) of the curve through *chain*,
-    or None when a chain of several pieces cannot be followed within half its width."""
-    parts, nodes = [], []
-    for row, reverse in chain:
-        a, b = ends[row]
-        line = polylines[row][::-1] if reverse else polylines[row]
-        nodes.append((b, a) if reverse else (a, b))
-        parts.append(np.concatenate([positions[nodes[-1][0]][None], line, positions[nodes[-1][1]][None]]))
-    start, end = nodes[0][0], nodes[-1][1]
-    path = np.concatenate(parts)
-    rows = [row for row, _ in chain]
-    lengths = np.array([np.linalg.norm(np.diff(parts[k], axis=0), axis=1).sum() for k in range(len(chain))])
-    w = float(width[pieces[rows[0]][0]]) if len(chain) == 1 else \
-        float(np.average(width[[pieces[r][0] for r in rows]], weights=np.maximum(lengths, 1e-300)))
-    h = float(min(spacing[pieces[r][0]] for r in rows))
-    control = fit_pinned(path[1:-1], positions[start], positions[end], knot_vector, h)
-    if len(chain) > 1:
-        fitted = BSpline(knot_vector, control, 3)(np.linspace(0.0, 1.0, max(4 * len(path), 64)))
-        gap, _ = cKDTree(fitted).query(path)
-        if float(gap.max()) > 0.5 * w:
-            return None
-    strokes = np.unique(np.concatenate([np.asarray(curves.strokes[pieces[r][0]], np.int64) for r in rows]))
-    if len(chain) == 1:
-        strokes = np.asarray(curves.strokes[pieces[rows[0]][0]], np.int64).copy()
-    return start, end, control, w, strokes
 
 
 def _subset(curves: EdgeCurves, rows: np.ndarray) -> EdgeCurves:

@@ -237,13 +237,14 @@ def test_smooth_curves_and_corners_near_an_end_are_not_cut():
     assert len(run([short], hook_length=0).piece) == 1
 
 
-@pytest.mark.parametrize("leg, pieces", [(2.5 * W, 1), (4 * W, 2)])
-def test_pieces_shorter_than_min_piece_lose_their_corner(leg, pieces):
-    # A Z whose middle leg is 2.5 or 4 widths long, min_piece = 3 widths.
+@pytest.mark.parametrize("leg, corners", [(2.5 * W, 1), (4 * W, 2)])
+def test_pieces_shorter_than_min_piece_lose_their_corner(leg, corners):
+    # A Z whose middle leg is 2.5 or 4 widths long, min_piece = 3 widths: the short leg loses
+    # one of its two corners.
     z = np.concatenate([line([0, 0, 0], [0.2, 0, 0], 41), line([0.2, 0, 0], [0.2, leg, 0], 11)[1:],
                         line([0.2, leg, 0], [0.4, leg, 0], 41)[1:]])
     out = run([z], min_piece=3.0, corner_window=1.0)
-    assert len(out.piece) == (3 if pieces == 2 else 2)
+    assert len(out.piece) == corners + 1
 
 
 def test_three_vertex_stroke_passes_through_its_vertices():

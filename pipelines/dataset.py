@@ -1,7 +1,9 @@
 """The simulated MR.Sketch-like dataset: manifest -> one simulated sketch per entry -> its table;
 each sketch's stroke features -> the relevance table, the ablation study and the trained stroke
 type classifier -> every sketch's stroke types (cross-fitted) and their scores; the Shape strokes
--> clusters -> edge curves -> the curve network, scored against the ground truth."""
+-> clusters -> edge curves -> the curve network, scored against the ground truth; the Scribble
+strokes -> clusters -> the faces' cycles in the network -> triangulated patches, scored against the
+ground truth beside the global-cycle baseline and the flat (canvas-unaware) variant."""
 from __future__ import annotations
 
 import tomllib
@@ -14,15 +16,22 @@ from nodes.classify.feature_significance import feature_significance
 from nodes.classify.train_classifier import train_classifier
 from nodes.classify.training_set import training_set
 from nodes.dataset.dataset_table import dataset_table
+from nodes.dataset.sketch_counts import sketch_counts
+from nodes.features.stroke_features import stroke_features
 from nodes.network.cluster_shape_strokes import cluster_shape_strokes
 from nodes.network.consolidate_clusters import consolidate_clusters
 from nodes.network.evaluate_network import evaluate_network
 from nodes.network.network_scores import network_scores
 from nodes.network.preprocess_shape_strokes import preprocess_shape_strokes
 from nodes.network.recover_topology import recover_topology
-from nodes.dataset.sketch_counts import sketch_counts
-from nodes.features.stroke_features import stroke_features
 from nodes.simulate.simulate_sketch import simulate_sketch
+from nodes.surface.cluster_scribble_strokes import cluster_scribble_strokes
+from nodes.surface.discover_cycles import discover_cycles
+from nodes.surface.discover_cycles_global import discover_cycles_global
+from nodes.surface.evaluate_surface import evaluate_surface
+from nodes.surface.select_face_cycles import select_face_cycles
+from nodes.surface.surface_scores import surface_scores
+from nodes.surface.triangulate_patches import triangulate_patches
 from s2s_graph.errors import PipelineError
 from s2s_graph.node import node
 from s2s_graph.pipeline import Items, Job, Pipeline, Value
@@ -82,6 +91,25 @@ def dataset_pipeline() -> Pipeline:
             node(recover_topology, inputs="edge_curves", outputs="curve_network"),
             node(evaluate_network, inputs=["curve_network", "shape_clusters", "shape_strokes", "sketch"], outputs="network_evaluation"),
             node(network_scores, inputs="network_evaluation", outputs="network_scores", fan_in=True),
+            node(cluster_scribble_strokes, inputs=["sketch", "stroke_types", "shape_strokes"], outputs="scribble_clusters"),
+            node(discover_cycles, inputs=["curve_network", "scribble_clusters", "sketch"], outputs="scribble_cycles"),
+            node(discover_cycles_global, inputs="curve_network", outputs="global_cycles"),
+            node(select_face_cycles, inputs=["scribble_cycles", "global_cycles", "scribble_clusters"],
+                 outputs="face_cycles"),
+            node(triangulate_patches, inputs=["curve_network", "face_cycles", "scribble_clusters", "sketch"],
+                 outputs="patches"),
+            # the two comparisons of the surfacing issue: no Scribbles (global cycles), no canvas shape
+            node(triangulate_patches, inputs=["curve_network", "global_cycles", "scribble_clusters", "sketch"],
+                 outputs="global_patches", name="triangulate_global_patches"),
+            node(triangulate_patches, inputs=["curve_network", "face_cycles", "scribble_clusters", "sketch"],
+                 outputs="flat_patches", name="triangulate_flat_patches", params={"canvas_aware": False}),
+            node(evaluate_surface, inputs=["patches", "scribble_clusters", "sketch"], outputs="surface_evaluation"),
+            node(evaluate_surface, inputs=["global_patches", "scribble_clusters", "sketch"],
+                 outputs="global_surface_evaluation", name="evaluate_global_surface"),
+            node(evaluate_surface, inputs=["flat_patches", "scribble_clusters", "sketch"],
+                 outputs="flat_surface_evaluation", name="evaluate_flat_surface"),
+            node(surface_scores, inputs=["surface_evaluation", "global_surface_evaluation", "flat_surface_evaluation"],
+                 outputs="surface_scores", fan_in=True),
         ],
         sources=["spec"],
     )
@@ -89,4 +117,4 @@ def dataset_pipeline() -> Pipeline:
 
 def dataset_job() -> Job:
     return Job("dataset", dataset_pipeline(), dataset_items, "the 47-sketch MR.Sketch-like dataset with ground truth",
-               metrics=("network_scores", "classification_scores"))
+               metrics=("network_scores", "classification_scores", "surface_scores"))

@@ -15,7 +15,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from .errors import PipelineError
+from .errors import PipelineError, close_matches
 from .hashing import fingerprint
 
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -92,7 +92,7 @@ class Node:
 def _param_docs(func: Callable[..., Any]) -> dict[str, str]:
     """Parse the numpydoc ``Parameters`` section into {name: first line of its doc}."""
     doc = inspect.getdoc(func) or ""
-    match = re.search(r"Parameters\n-+\n(.*?)(?:\n\S[^\n]*\n-+\n|\Z)", doc, re.S)
+    match = re.search(r"Parameters\n-+\n(.*?)(?:\n\S[^\n]*\n-+\n|\Z)", doc, re.DOTALL)
     docs: dict[str, str] = {}
     if not match:
         return docs
@@ -132,6 +132,7 @@ def node(
     name: str | None = None,
     fan_in: bool = False,
     version: str = "1",
+    params: Mapping[str, Any] | None = None,
 ) -> Node:
     """Declare *func* as a pipeline node.
 
@@ -147,6 +148,10 @@ def node(
         True for a node that runs once over all items.
     version : str
         Manual cache-busting version.
+    params : mapping, optional
+        Defaults of this node's parameters that differ from the function's (one function
+        wired twice with different settings, e.g. a variant for comparison); ``--set`` still
+        overrides them.
     """
     inputs_t = (inputs,) if isinstance(inputs, str) else tuple(inputs)
     outputs_t = (outputs,) if isinstance(outputs, str) else tuple(outputs)
@@ -166,7 +171,12 @@ def node(
             f"node '{name}': expected {len(positional)} inputs for {func.__qualname__}"
             f"({', '.join(p.name for p in positional)}), got {len(inputs_t)}: {list(inputs_t)}"
         )
-    params = declared_params(func)
+    declared = declared_params(func)
+    for key, value in dict(params or {}).items():
+        if key not in declared:
+            raise PipelineError(f"node '{name}': expected parameters of {func.__qualname__}, got unknown "
+                                f"'{key}'{close_matches(key, declared)}")
+        declared[key] = dataclasses.replace(declared[key], default=value)
     hints = typing.get_type_hints(func)
     extra = [t for t in (hints.get("return"),) if isinstance(t, type)]
     return Node(
@@ -176,7 +186,7 @@ def node(
         outputs=outputs_t,
         fan_in=fan_in,
         version=str(version),
-        params=params,
+        params=declared,
         doc=(inspect.getdoc(func) or "").split("\n\n")[0].replace("\n", " "),
         code=fingerprint(func, extra),
     )

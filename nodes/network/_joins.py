@@ -173,3 +173,58 @@ def fit_chain(chain, ends, polylines, positions, pieces, spacing, width, curves,
     else:
         strokes = np.unique(np.concatenate([np.asarray(curves.strokes[pieces[r][0]], np.int64) for r in rows]))
     return start, end, control, w, strokes
+
+
+def reach_free_ends(sampled, width: np.ndarray, pairs: np.ndarray, samples: np.ndarray, threshold: np.ndarray,
+                    scale: float, angle: float, parallel: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Extra connections: a free end to the nearest sample of another curve it points at.
+
+    An end is free when no connection (``pairs`` / ``samples``, see ``find_connections``)
+    lies within ``threshold[c]`` (arc length) of it. Its candidates are the samples of
+    other curves within ``scale × min(w_c, w_o)`` whose direction from the end is within
+    *angle* of the end's outward tangent, on curves it has no connection with yet, and
+    where that curve's tangent makes an angle of at least *parallel* with the end's (a curve
+    running beside the end is not one it runs into); the nearest wins. Returns rows in the layout of ``find_connections`` (curve i < j), to be
+    appended to its output.
+    """
+    c_count = len(width)
+    constrained = np.zeros(2 * c_count, bool)
+    connected = {(int(a), int(b)) for a, b in pairs}
+    for k in range(len(pairs)):
+        for side in (0, 1):
+            c, g = int(pairs[k, side]), int(samples[k, side])
+            s, length = float(sampled.s[g]), float(sampled.length[c])
+            if min(s, length - s) <= threshold[c]:
+                constrained[2 * c + (0 if s <= length - s else 1)] = True
+    tree = cKDTree(sampled.points)
+    cos = np.cos(angle)
+    new_pairs, new_samples = [], []
+    for slot in np.flatnonzero(~constrained):
+        c, end = int(slot // 2), int(slot % 2)
+        g = int(sampled.offsets[c] if end == 0 else sampled.offsets[c + 1] - 1)
+        p = sampled.points[g]
+        t = sampled.splines[c](float(end), nu=1)
+        outward = (t if end == 1 else -t) / max(float(np.linalg.norm(t)), 1e-300)
+        near = np.asarray(tree.query_ball_point(p, scale * float(width[c])), np.int64)
+        near = near[sampled.owner[near] != c]
+        if not len(near):
+            continue
+        gap = sampled.points[near] - p
+        d = np.linalg.norm(gap, axis=1)
+        other = sampled.owner[near]
+        ok = (d <= scale * np.minimum(width[c], width[other])) & (gap @ outward >= cos * d)
+        if parallel > 0:
+            tangent = np.array([sampled.splines[o](float(sampled.u[n]), nu=1) for o, n in zip(other, near)])
+            norm = np.maximum(np.linalg.norm(tangent, axis=1), 1e-300)
+            ok &= np.abs(tangent @ outward) / norm <= np.cos(parallel)
+        ok &= np.array([(min(c, o), max(c, o)) not in connected for o in other.tolist()], bool)
+        if not ok.any():
+            continue
+        best = int(np.flatnonzero(ok)[np.lexsort((near[ok], d[ok]))[0]])
+        o, h = int(other[best]), int(near[best])
+        connected.add((min(c, o), max(c, o)))
+        new_pairs.append((c, o) if c < o else (o, c))
+        new_samples.append((g, h) if c < o else (h, g))
+    if not new_pairs:
+        return np.zeros((0, 2), np.int64), np.zeros((0, 2), np.int64)
+    return np.array(new_pairs, np.int64), np.array(new_samples, np.int64)

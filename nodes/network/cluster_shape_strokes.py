@@ -2,16 +2,11 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy import sparse
 from scipy.spatial import cKDTree
-from sklearn.cluster import DBSCAN
 
+from ._dbscan import candidate_pairs, dbscan_clusters
 from .preprocessed_strokes import PreprocessedStrokes
 from .shape_clusters import ShapeClusters
-
-# Distances of exactly 0 (score 1) are stored as this value so that they stay stored
-# entries of the sparse matrix (a pair absent from it counts as "far apart").
-_STORED_ZERO = 1e-12
 
 
 def cluster_shape_strokes(
@@ -133,7 +128,7 @@ def cluster_shape_strokes(
         raise ValueError(f"expected at least one point per stroke, got none in stroke {int(strokes.stroke_id[empty])}")
     stroke_id = np.asarray(strokes.stroke_id, np.int64).copy()
 
-    candidates = _candidate_pairs(points, offsets, width, radius_scale)
+    candidates = candidate_pairs(points, offsets, width, radius_scale)
     trees = [cKDTree(points[offsets[i] : offsets[i + 1]]) for i in range(m)]
     scores = np.zeros(len(candidates))
     for row, (i, j) in enumerate(candidates):
@@ -153,28 +148,11 @@ def cluster_shape_strokes(
     keep = scores > 0
     pairs, scores = candidates[keep], np.minimum(scores[keep], 1.0)
 
-    if m == 0:
-        return ShapeClusters(
-            stroke_id=stroke_id, cluster=np.zeros(0, np.int64), n_clusters=0,
-            eps=float(eps if eps is not None else eps_fallback), eps_source="given" if eps is not None else "fallback",
-            pairs=pairs, scores=scores, n_candidates=len(candidates),
-        )
-    distance = np.maximum(1.0 - scores, _STORED_ZERO)
-    rows = np.concatenate([pairs[:, 0], pairs[:, 1]])
-    cols = np.concatenate([pairs[:, 1], pairs[:, 0]])
-    graph = sparse.csr_matrix((np.concatenate([distance, distance]), (rows, cols)), shape=(m, m))
-    graph.sort_indices()
-    if eps is not None:
-        eps_used, source = float(eps), "given"
-    else:
-        nearest = _nearest_distances(pairs, distance, m)
-        knee = _kneedle_knee(np.sort(nearest), min_span=knee_min_span)
-        eps_used, source = (float(eps_fallback), "fallback") if knee is None else (knee, "knee")
-    labels = DBSCAN(eps=eps_used, min_samples=min_samples, metric="precomputed").fit(graph).labels_
-    cluster = _relabel(np.asarray(labels, np.int64))
+    cluster, eps_used, source = dbscan_clusters(pairs, scores, m, eps=eps, eps_fallback=eps_fallback,
+                                                knee_min_span=knee_min_span, min_samples=min_samples)
     return ShapeClusters(
-        stroke_id=stroke_id, cluster=cluster, n_clusters=int(cluster.max()) + 1, eps=eps_used, eps_source=source,
-        pairs=pairs, scores=scores, n_candidates=len(candidates),
+        stroke_id=stroke_id, cluster=cluster, n_clusters=int(cluster.max(initial=-1)) + 1, eps=eps_used,
+        eps_source=source, pairs=pairs, scores=scores, n_candidates=len(candidates),
     )
 
 
@@ -194,29 +172,6 @@ def _check_parameters(
         raise ValueError(f"expected an integer min_sequence >= 1, got {min_sequence!r}")
     if not (np.isfinite(knee_min_span) and knee_min_span >= 0):
         raise ValueError(f"expected knee_min_span >= 0, got {knee_min_span}")
-
-
-def _candidate_pairs(points: np.ndarray, offsets: np.ndarray, width: np.ndarray, radius_scale: float) -> np.ndarray:
-    """(c, 2) int64 pairs i < j whose bounding boxes are within the matching radius, sorted."""
-    m = len(offsets) - 1
-    if m < 2:
-        return np.zeros((0, 2), np.int64)
-    lo = np.minimum.reduceat(points, offsets[:-1], axis=0)
-    hi = np.maximum.reduceat(points, offsets[:-1], axis=0)
-    centre = 0.5 * (lo + hi)
-    half = 0.5 * np.linalg.norm(hi - lo, axis=1)
-    # Boxes within gap g have centres within h_i + h_j + g <= h_i + h_max + radius_scale * w_i.
-    reach = half + half.max() + radius_scale * width
-    neighbours = cKDTree(centre).query_ball_point(centre, reach)
-    lengths = np.fromiter((len(n) for n in neighbours), np.int64, count=m)
-    first = np.repeat(np.arange(m, dtype=np.int64), lengths)
-    second = np.concatenate([np.asarray(n, np.int64) for n in neighbours]) if lengths.sum() else first
-    mask = first < second
-    first, second = first[mask], second[mask]
-    gap = np.linalg.norm(np.maximum(0.0, np.maximum(lo[second] - hi[first], lo[first] - hi[second])), axis=1)
-    close = gap <= radius_scale * np.minimum(width[first], width[second])
-    pairs = np.stack([first[close], second[close]], axis=1)
-    return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
 
 
 def _directional_score(a: np.ndarray, b: np.ndarray, p_a: np.ndarray, p_b: np.ndarray, t_a: np.ndarray,
@@ -267,44 +222,3 @@ def _directional_score(a: np.ndarray, b: np.ndarray, p_a: np.ndarray, p_b: np.nd
 
 def _grouped_sum(values: np.ndarray, group: np.ndarray, n_groups: int) -> np.ndarray:
     return np.stack([np.bincount(group, weights=values[:, c], minlength=n_groups) for c in range(3)], axis=1)
-
-
-def _nearest_distances(pairs: np.ndarray, distance: np.ndarray, m: int) -> np.ndarray:
-    """Each stroke's distance to its nearest other stroke, for the strokes with a scored pair."""
-    nearest = np.full(m, np.inf)
-    np.minimum.at(nearest, pairs[:, 0], distance)
-    np.minimum.at(nearest, pairs[:, 1], distance)
-    return nearest[np.isfinite(nearest)]
-
-
-def _kneedle_knee(curve: np.ndarray, *, min_span: float) -> float | None:
-    """Knee of an ascending convex curve (Kneedle, offline, hand-written: kneed is not installed).
-
-    Normalise x (rank) and y to [0, 1]; for a convex increasing curve the knee is the point
-    farthest below the diagonal, argmax of x − y. None when the curve is too short, too flat
-    (rise < min_span) or nowhere below the diagonal.
-    """
-    n = len(curve)
-    if n < 3:
-        return None
-    span = float(curve[-1] - curve[0])
-    if span <= 0 or span < min_span:
-        return None
-    x = np.arange(n) / (n - 1)
-    y = (curve - curve[0]) / span
-    difference = x - y
-    knee = int(np.argmax(difference))
-    if difference[knee] <= 0:
-        return None
-    return float(curve[knee])
-
-
-def _relabel(labels: np.ndarray) -> np.ndarray:
-    """Noise (−1) to singletons, then clusters numbered 0..K−1 by their first stroke."""
-    labels = labels.copy()
-    noise = np.flatnonzero(labels < 0)
-    labels[noise] = labels.max(initial=-1) + 1 + np.arange(len(noise))
-    _, first, inverse = np.unique(labels, return_index=True, return_inverse=True)
-    rank = np.empty(len(first), np.int64)
-    rank[np.argsort(first, kind="stable")] = np.arange(len(first))
-    return rank[inverse].astype(np.int64)

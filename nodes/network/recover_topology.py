@@ -9,7 +9,13 @@ from scipy.sparse.csgraph import connected_components
 
 from s2s_graph.artifacts import Ragged
 
-from ._joins import continuations, fit_chain, merge_chains, snap_free_ends
+from ._joins import (
+    continuations,
+    fit_chain,
+    merge_chains,
+    reach_free_ends,
+    snap_free_ends,
+)
 from ._junctions import (
     clamped_knots,
     find_connections,
@@ -35,6 +41,9 @@ def recover_topology(
     continuation_angle: float = np.pi / 6,
     snap_scale: float = 4.0,
     snap_angle: float = np.pi / 4,
+    reach_scale: float = 4.0,
+    reach_angle: float = np.pi / 2,
+    reach_parallel: float = np.pi / 6,
 ) -> CurveNetwork:
     """Join curves that nearly meet at junctions, split curves at T-junctions, refit them.
 
@@ -58,6 +67,14 @@ def recover_topology(
     curve is split there (T-junction). Split points on one curve closer than
     ``radius_scale × w_i`` in arc length (chained) are merged into one at their mean arc
     length.
+
+    **Reach.** A free end (no connection within the near-end arc length above) pointing at
+    another curve within ``reach_scale × min(w_i, w_j)`` — the direction from the end to
+    that curve's nearest such sample within ``reach_angle`` of the end's outward tangent,
+    the curve's tangent there at least ``reach_parallel`` from the end's (it runs into the
+    curve, not beside it), no connection between the two yet — gets a connection to that
+    sample, which then ends or splits as above. Our addition: strokes often stop 2–4 widths short of the edge they
+    meet, beyond the connection radius, and the faces there would not close.
 
     **Continuations.** Two free ends (ends without a connection) of different curves
     closer than ``continuation_scale × min(w_i, w_j)`` join (as if connected) when they face
@@ -146,6 +163,17 @@ def recover_topology(
     snap_angle : float, default π / 4
         Largest angle between a free end's outward tangent and the direction to that
         junction, radians in (0, π].
+    reach_scale : float, default 4.0
+        A free end reaches another curve within this × the thinner width (see **Reach**);
+        values not above ``radius_scale`` turn it off.
+    reach_angle : float, default π / 2
+        Largest angle between the end's outward tangent and the direction to the reached
+        sample, radians in [0, π] (0: off). π / 2: anything in front of the end (hooked or
+        curving ends do not point straight at what they meet); measured over the dataset
+        with π / 4, π / 3 and π / 2 (edge F1 0.885, 0.889, 0.900), see the issue notes.
+    reach_parallel : float, default π / 6
+        Least angle between the end's tangent and the reached curve's, radians in
+        [0, π / 2] (0: no test).
     min_isolated_length : float, default 6.0
         Unconnected curves shorter than this × their width are dropped, >= 0 (0 keeps
         all). Our choice: longer than the marks people add among their strokes (a few
@@ -178,6 +206,12 @@ def recover_topology(
         raise ValueError(f"expected snap_scale >= 0, got {snap_scale}")
     if not (np.isfinite(snap_angle) and 0 < snap_angle <= np.pi):
         raise ValueError(f"expected snap_angle in (0, pi], got {snap_angle}")
+    if not (np.isfinite(reach_scale) and reach_scale >= 0):
+        raise ValueError(f"expected reach_scale >= 0, got {reach_scale}")
+    if not (np.isfinite(reach_angle) and 0 <= reach_angle <= np.pi):
+        raise ValueError(f"expected reach_angle in [0, pi], got {reach_angle}")
+    if not (np.isfinite(reach_parallel) and 0 <= reach_parallel <= np.pi / 2):
+        raise ValueError(f"expected reach_parallel in [0, pi/2], got {reach_parallel}")
     c_count = curves.n_curves
     width = np.asarray(curves.width, dtype=np.float64)
     if not np.all(np.isfinite(width) & (width > 0)):
@@ -203,13 +237,18 @@ def recover_topology(
                 n_control_points=n_control_points, regularization=regularization, min_isolated_length=0.0,
                 min_spur_length=0.0,
                 continuation_scale=continuation_scale, continuation_angle=continuation_angle,
-                snap_scale=snap_scale, snap_angle=snap_angle,
+                snap_scale=snap_scale, snap_angle=snap_angle, reach_scale=reach_scale, reach_angle=reach_angle,
+                reach_parallel=reach_parallel,
             )
             return dataclasses.replace(network, dropped=dropped)
 
     # Ends and splits. Slots: 2c = start of curve c, 2c + 1 = its end, 2C + k = split k.
     own_radius = radius_scale * width
     threshold = np.maximum(endpoint_fraction * sampled.length, own_radius)
+    if reach_scale > radius_scale and reach_angle > 0 and c_count > 1:
+        extra_pairs, extra_samples = reach_free_ends(sampled, width, pairs, samples, threshold, reach_scale, reach_angle,
+                                                       reach_parallel)
+        pairs, samples = np.concatenate([pairs, extra_pairs]), np.concatenate([samples, extra_samples])
     cut = np.tile([0.0, 1.0], (c_count, 1))
     conn_slot = np.full(pairs.shape, -1, np.int64)
     split_records: list[list[tuple[float, int, int]]] = [[] for _ in range(c_count)]

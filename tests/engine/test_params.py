@@ -76,3 +76,27 @@ def test_bad_toml(tmp_path):
     bad.write_text("smooth = 3\n")
     with pytest.raises(ParameterError, match="expected a table"):
         overrides_from((), str(bad))
+
+
+def _scaled(x: float, *, factor: float = 2.0, offset: float = 0.0) -> float:
+    return x * factor + offset
+
+
+def test_node_params_override_the_function_defaults_and_set_still_wins():
+    from s2s_graph.node import node
+    from s2s_graph.pipeline import Job, Pipeline, Value
+
+    plain = node(_scaled, inputs="x", outputs="y")
+    variant = node(_scaled, inputs="x", outputs="z", name="scaled_variant", params={"factor": 5.0})
+    assert plain.defaults()["factor"] == 2.0 and variant.defaults()["factor"] == 5.0
+    job = Job("p", Pipeline([plain, variant], sources=["x"]), lambda: {"a": {"x": Value(1.0)}}, "test")
+    assert resolve(job, {})["scaled_variant"]["factor"] == 5.0
+    assert resolve(job, {"scaled_variant": {"factor": 7.0}})["scaled_variant"]["factor"] == 7.0
+
+
+def test_node_params_reject_unknown_names_with_a_suggestion():
+    from s2s_graph.errors import PipelineError
+    from s2s_graph.node import node
+
+    with pytest.raises(PipelineError, match=r"got unknown 'factr' \(did you mean 'factor'\?\)"):
+        node(_scaled, inputs="x", outputs="y", params={"factr": 1.0})

@@ -113,12 +113,30 @@ def test_an_edge_drawn_as_two_strokes_stopping_short_becomes_one_curve():
     net = recover_topology(_curves(lines))
     assert net.n_curves == 1 and len(net.node_kind) == 2
     np.testing.assert_allclose(np.sort(net.node_positions[:, 0]), [-0.2, 0.2], atol=1e-9)
-    assert recover_topology(_curves(lines), continuation_scale=0.0).n_curves == 2  # off
+    assert recover_topology(_curves(lines), continuation_scale=0.0, reach_scale=0.0).n_curves == 2  # off
     # ends side by side (parallel, not facing) or at a corner do not continue each other
     side = [_seg([-0.2, 0, 0], [0, 0, 0]), _seg([0.2, 3 * W, 0], [0, 3 * W, 0])]
     assert recover_topology(_curves(side)).n_curves == 2
     corner = [_seg([-0.2, 0, 0], [-1.5 * W, 0, 0]), _seg([0, 1.5 * W, 0], [0, 0.2, 0])]
-    assert len(recover_topology(_curves(corner)).node_kind) == 4
+    assert len(recover_topology(_curves(corner), reach_scale=0.0).node_kind) == 4
+    # (with reach on, the end pointing at the other curve joins it: an L with one junction)
+    assert len(recover_topology(_curves(corner)).node_kind) == 3
+
+
+def test_an_end_stopping_short_of_a_curve_reaches_it_and_splits_it():
+    # a T whose stem stops 3 widths (beyond the 1.5-width connection radius) short of the bar
+    lines = [_seg([-0.2, 0, 0], [0.2, 0, 0]), _seg([0, 0.2, 0], [0, 3 * W, 0])]
+    net = recover_topology(_curves(lines))
+    j = np.flatnonzero(net.node_kind == JUNCTION)
+    assert net.n_curves == 3 and len(j) == 1 and _degree(net)[j[0]] == 3
+    assert np.linalg.norm(net.node_positions[j[0]]) < 0.5 * W
+    _assert_ends_on_nodes(net)
+    assert recover_topology(_curves(lines), reach_scale=0.0).n_curves == 2  # off
+    # farther than reach_scale, or pointing along the bar instead of at it: no connection
+    assert recover_topology(_curves([lines[0], _seg([0, 0.2, 0], [0, 5 * W, 0])])).n_curves == 2
+    along = [lines[0], _seg([-0.05, 3 * W, 0], [0.1, 3 * W, 0])]
+    assert recover_topology(_curves(along)).n_curves == 2  # it runs beside the bar (reach_parallel)
+    assert recover_topology(_curves(along), reach_parallel=0.0).n_curves > 2
 
 
 def test_an_end_stopping_short_of_a_corner_snaps_to_its_junction():
@@ -129,7 +147,7 @@ def test_an_end_stopping_short_of_a_corner_snaps_to_its_junction():
     assert len(j) == 1 and _degree(net)[j[0]] == 3 and len(net.node_kind) == 4
     assert np.linalg.norm(net.node_positions[j[0]]) < 0.5 * W
     _assert_ends_on_nodes(net)
-    assert len(recover_topology(_curves(lines), snap_scale=0.0).node_kind) == 5  # off: a free end stays
+    assert len(recover_topology(_curves(lines), snap_scale=0.0, reach_scale=0.0).node_kind) == 5  # off: a free end stays
     # an end passing by the corner, pointing away from it, is not snapped
     away = lines[:2] + [_seg([3 * W, 0.2, 3 * W], [3 * W, 0.1, 3 * W])]
     assert np.sum(recover_topology(_curves(away)).node_kind == FREE_END) == 4
@@ -318,6 +336,9 @@ def test_n_control_points_sets_the_output_spline_size():
     ({"snap_scale": -1.0}, r"expected snap_scale >= 0, got -1.0"),
     ({"min_spur_length": -1.0}, r"expected min_spur_length >= 0, got -1.0"),
     ({"snap_angle": 0.0}, r"expected snap_angle in \(0, pi\], got 0.0"),
+    ({"reach_scale": -1.0}, "expected reach_scale >= 0"),
+    ({"reach_angle": 4.0}, r"expected reach_angle in \[0, pi\]"),
+    ({"reach_parallel": 2.0}, r"expected reach_parallel in \[0, pi/2\]"),
 ])
 def test_invalid_parameters_are_rejected(kwargs, match):
     with pytest.raises(ValueError, match=match):

@@ -1,0 +1,1 @@
+"""Surfacing the curve network: Scribble clustering, cycle discovery, triangulated patches."""

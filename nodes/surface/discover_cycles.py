@@ -1,0 +1,312 @@
+"""Scribble-guided cycle discovery: per Scribble cluster, the cycles of the local network bounding its face."""
+from __future__ import annotations
+
+import networkx as nx
+import numpy as np
+
+from nodes.network.curve_network import CurveNetwork
+from nodes.sketch.model import Sketch
+from s2s_graph.artifacts import Ragged
+
+from ._chains import Chain, chain_cycles, curve_chains
+from ._curve_samples import curve_polylines, cycle_polygon
+from ._cycle_plane import CyclePlane, cycle_plane
+from .face_cycles import FaceCycles
+from .scribble_clusters import ScribbleClusters
+
+
+def discover_cycles(
+    network: CurveNetwork,
+    scribbles: ScribbleClusters,
+    sketch: Sketch,
+    *,
+    bbox_scale: float = 1.5,
+    box_margin: float = 4.0,
+    inside_fraction: float = 0.5,
+    max_chains: int = 8,
+    max_cycles: int = 2000,
+    spacing: float = 4.0,
+    max_segments: int = 16,
+    min_coverage: float = 0.3,
+    coverage_slack: float = 0.1,
+    max_offset: float = 0.35,
+    remaining_fraction: float = 0.2,
+    box_growth: int = 2,
+    claimed_overlap: float = 0.5,
+    hole_fill: float = 0.1,
+    min_hole_points: float = 5.0,
+    max_points: int = 4000,
+) -> FaceCycles:
+    """Find the cycles that bound the faces the Scribble clusters mark, with their holes.
+
+    The paper runs Zhuang et al. 2013 on the curves inside each cluster's scaled bounding
+    box. We use the documented alternative the project's issue allows (its figures against
+    the ground truth are in the notes): enumerate the short simple cycles of the local network
+    and keep those that best explain the cluster's Scribble points.
+
+    1. **Box.** The axis-aligned bounding box of the cluster's stroke vertices, scaled by
+       ``bbox_scale`` about its centre and grown by ``box_margin`` × the cluster's mean
+       inkWidth on every side (our addition: a face parallel to a coordinate plane has a box
+       of almost no thickness, which its own boundary curves would leave). When no cycle
+       qualifies, the box is scaled by ``bbox_scale`` again, up to ``box_growth`` times
+       (our addition: Scribbles filling only part of a face leave its far edges outside).
+    2. **Local network.** The curves with at least ``inside_fraction`` of their samples
+       (:func:`curve_polylines` with ``spacing`` / ``max_segments``) in the box; curves with an
+       open end are pruned repeatedly (cut by the box, they cannot bound the face and would
+       give spurious cycles); the rest is contracted into chains through degree-2 nodes.
+    3. **Candidates.** Simple cycles of at most ``max_chains`` chains (``networkx``; at most
+       ``max_cycles`` per cluster). Each is projected into its best-fit plane; a Scribble
+       vertex explains the cycle when its projection falls inside the polygon; a cycle is
+       admissible when the mean distance of those vertices to its plane is at most
+       ``max_offset`` × √area (points of a neighbouring, non-coplanar face fail this) and no
+       other curve connected to it (same component of the local network) runs inside it —
+       more than half of that curve's samples projecting inside the polygon within
+       ``max_offset`` × √area of its plane: a face is not crossed by an edge (the cycle
+       round two faces and the edge between them is not one face).
+    4. **Selection (greedy cover).** The coverage of a cycle is the share of the cluster's
+       vertices it explains that no face chosen so far explains. The best coverage must
+       reach ``min_coverage`` for the first face and ``remaining_fraction`` for further ones
+       (a cluster that spans two faces gets both); among the cycles within
+       ``coverage_slack`` of the best, the one of least area wins (a larger cycle round the
+       face and its neighbour explains the same points). Cycles of which more than
+       ``claimed_overlap`` of the explained vertices are already explained are skipped.
+       Selection stops when under ``remaining_fraction`` of the vertices are unexplained.
+    5. **Holes (openings).** Another cycle of the local network is a hole of a chosen face
+       when it shares no curve with the face's cycle, lies in the face's polygon and plane
+       (its vertices project inside, within ``max_offset`` × √area of the plane), and the
+       Scribbles leave it empty: the vertices inside it are at most ``hole_fill`` × what the
+       face's vertex density predicts for its area, and that prediction is at least
+       ``min_hole_points``. Holes inside other holes are left out.
+    6. A cycle already chosen for an earlier cluster is not repeated (the clusters split one
+       face); the cluster is listed in ``dropped`` with that reason, as are clusters for
+       which no cycle qualifies.
+
+    Parameters
+    ----------
+    network : CurveNetwork
+    scribbles : ScribbleClusters
+        Clusters of the Scribble strokes; their vertices are read from *sketch*.
+    sketch : Sketch
+        ``positions`` (V, 3) metres, ``ink_width`` (n,) metres.
+    bbox_scale : float
+        The paper's box scale factor (1.5).
+    box_margin : float
+        inkWidths added to the box on every side.
+    box_growth : int
+        Times the box may be enlarged when no cycle qualifies.
+    inside_fraction : float in (0, 1]
+        Least share of a curve's samples in the box for the curve to be local.
+    max_chains : int
+        Longest candidate cycle, in chains.
+    max_cycles : int
+        Candidate cycles enumerated per cluster at most.
+    spacing : float
+        Curve sample spacing, inkWidths.
+    max_segments : int
+        Most segments per sampled curve.
+    min_coverage : float in [0, 1]
+        Least coverage of a cluster's first face.
+    coverage_slack : float in [0, 1]
+        Coverage below the best within which the least-area cycle wins.
+    max_offset : float
+        Mean offset of the explained vertices from the cycle's plane, in units of √area.
+    remaining_fraction : float in [0, 1]
+        Least coverage of a further face, and the unexplained share at which selection stops.
+    claimed_overlap : float in [0, 1]
+        Largest share of a candidate's explained vertices already explained by a chosen face.
+    hole_fill : float in [0, 1]
+        Largest vertex count in a hole, relative to the face's density times its area.
+    min_hole_points : float
+        Vertices the face's density must predict inside a cycle before its emptiness counts.
+    max_points : int
+        A cluster with more vertices is subsampled evenly to this many (speed).
+
+    Returns
+    -------
+    FaceCycles
+        ``method == "scribble"``; ``face_cost`` = 1 − the coverage of the chosen cycle.
+    """
+    _check(bbox_scale, box_margin, inside_fraction, max_chains, max_cycles, min_coverage, coverage_slack,
+           max_offset, remaining_fraction, claimed_overlap, hole_fill, min_hole_points, max_points, box_growth)
+    if len(scribbles.stroke_index) and int(np.max(scribbles.stroke_index)) >= len(sketch.ink_width):
+        raise ValueError(f"sketch {sketch.sketch_id}: expected Scribble stroke rows below {len(sketch.ink_width)}, "
+                         f"got {int(np.max(scribbles.stroke_index))} (clusters of another sketch?)")
+    polylines = curve_polylines(network, spacing=spacing, max_segments=max_segments) if network.n_curves else []
+    samples = np.concatenate(polylines) if polylines else np.zeros((0, 3))
+    sample_curve = np.repeat(np.arange(len(polylines)), [len(p) for p in polylines])
+    cycles: list[tuple[np.ndarray, np.ndarray]] = []
+    cycle_ids: dict[frozenset[int], int] = {}
+    faces: list[tuple[int, list[int], int, float]] = []  # (outer cycle, hole cycles, cluster, cost)
+    dropped: list[str] = []
+
+    def cycle_index(curves: np.ndarray, flags: np.ndarray) -> int:
+        key = frozenset(curves.tolist())
+        if key not in cycle_ids:
+            cycle_ids[key] = len(cycles)
+            cycles.append((curves, flags))
+        return cycle_ids[key]
+
+    for k in range(scribbles.n_clusters):
+        rows = scribbles.stroke_index[scribbles.cluster == k]
+        points = np.concatenate([sketch.positions[sketch.offsets[r] : sketch.offsets[r + 1]] for r in rows])
+        if len(points) > max_points:
+            points = points[np.linspace(0, len(points) - 1, max_points).round().astype(np.int64)]
+        width = float(np.mean(sketch.ink_width[rows]))
+        lo, hi = points.min(axis=0), points.max(axis=0)
+        for growth in range(box_growth + 1):
+            half = 0.5 * (hi - lo) * bbox_scale ** (growth + 1) + box_margin * width
+            inside = np.all(np.abs(samples - 0.5 * (lo + hi)) <= half, axis=1)
+            share = np.bincount(sample_curve[inside], minlength=len(polylines)) / np.maximum(
+                np.bincount(sample_curve, minlength=len(polylines)), 1)
+            local = curve_chains(network.curve_nodes, share >= inside_fraction) if len(polylines) else []
+            candidates = chain_cycles(local, max_chains=max_chains, max_cycles=max_cycles)
+            component = _components(local)
+            scored = [_score(polylines, c, f, points, max_offset, component) for c, f in candidates]
+            chosen = _cover(scored, len(points), min_coverage, coverage_slack, remaining_fraction, claimed_overlap)
+            if chosen:
+                break
+        if not chosen:
+            dropped.append(f"cluster {k}: no cycle of the local network ({len(candidates)} candidates from "
+                           f"{int((share >= inside_fraction).sum())} curves in its box) explains "
+                           f"{min_coverage:.0%} of its {len(points)} Scribble vertices")
+            continue
+        for i, coverage in chosen:
+            curves, flags = candidates[i]
+            key = frozenset(curves.tolist())
+            if key in cycle_ids and any(f[0] == cycle_ids[key] for f in faces):
+                other = next(j for j, f in enumerate(faces) if f[0] == cycle_ids[key])
+                dropped.append(f"cluster {k}: its cycle is already face {other} (cluster {faces[other][2]})")
+                continue
+            holes = _holes(i, candidates, scored, hole_fill, min_hole_points, max_offset)
+            faces.append((cycle_index(curves, flags), [cycle_index(*candidates[h]) for h in holes], k, 1.0 - coverage))
+    return FaceCycles(
+        cycle_curves=Ragged.from_list([c for c, _ in cycles], dtype=np.int64),
+        cycle_reversed=Ragged.from_list([f.astype(np.int8) for _, f in cycles], dtype=np.int8),
+        face_cycle=np.array([f[0] for f in faces], np.int64),
+        face_holes=Ragged.from_list([np.array(f[1], np.int64) for f in faces], dtype=np.int64),
+        face_cluster=np.array([f[2] for f in faces], np.int64),
+        face_cost=np.array([f[3] for f in faces], np.float64),
+        method="scribble",
+        dropped=tuple(dropped),
+    )
+
+
+class _Scored:
+    """One candidate cycle against one cluster's vertices."""
+
+    __slots__ = ("admissible", "curves", "explained", "plane")
+
+    def __init__(self, curves: np.ndarray, plane: CyclePlane | None, explained: np.ndarray, admissible: bool):
+        self.curves, self.plane, self.explained, self.admissible = curves, plane, explained, admissible
+
+
+def _components(chains: list[Chain]) -> dict[int, int]:
+    """Connected component (a representative node) of every curve of the local network."""
+    graph = nx.Graph()
+    for chain in chains:
+        graph.add_edge(chain.start, chain.end)
+    root = {n: min(c) for c in nx.connected_components(graph) for n in c}
+    return {c: root[chain.start] for chain in chains for c in chain.curves}
+
+
+def _score(polylines: list[np.ndarray], curves: np.ndarray, flags: np.ndarray, points: np.ndarray,
+           max_offset: float, component: dict[int, int]) -> _Scored:
+    polygon, _ = cycle_polygon(polylines, curves, flags)
+    if len(polygon) < 3:
+        return _Scored(curves, None, np.zeros(len(points), bool), False)
+    plane = cycle_plane(polygon)
+    if plane.area <= 0:
+        return _Scored(curves, plane, np.zeros(len(points), bool), False)
+    explained = plane.contains(points)
+    _, height = plane.project(points[explained])
+    reach = max_offset * np.sqrt(plane.area)
+    offset = float(np.mean(np.abs(height))) if explained.any() else 0.0
+    own = set(curves.tolist())
+    mine = component[int(curves[0])]
+    for c, root in component.items():
+        if root != mine or c in own or len(polylines[c]) < 3:
+            continue
+        interior = polylines[c][1:-1]
+        _, h = plane.project(interior)
+        if np.mean(plane.contains(interior) & (np.abs(h) <= reach)) > 0.5:
+            return _Scored(curves, plane, explained, False)  # an edge runs across it
+    return _Scored(curves, plane, explained, offset <= reach)
+
+
+def _cover(scored: list[_Scored], n: int, min_coverage: float, slack: float, remaining_fraction: float,
+           claimed_overlap: float) -> list[tuple[int, float]]:
+    """Greedy cover of the cluster's vertices by cycles: [(candidate index, coverage)]."""
+    claimed = np.zeros(n, bool)
+    chosen: list[tuple[int, float]] = []
+    while (~claimed).sum() >= remaining_fraction * n and n:
+        best: list[tuple[float, float, int]] = []
+        for i, s in enumerate(scored):
+            if not s.admissible or any(i == c for c, _ in chosen):
+                continue
+            count = int(s.explained.sum())
+            if count == 0 or (s.explained & claimed).sum() > claimed_overlap * count:
+                continue
+            best.append((float((s.explained & ~claimed).sum()) / n, s.plane.area, i))
+        if not best:
+            break
+        top = max(b[0] for b in best)
+        if top < (min_coverage if not chosen else remaining_fraction):
+            break
+        coverage, _, i = min((b for b in best if b[0] >= top - slack), key=lambda b: (b[1], b[2]))
+        chosen.append((i, coverage))
+        claimed |= scored[i].explained
+    return chosen
+
+
+def _holes(face: int, candidates: list[tuple[np.ndarray, np.ndarray]], scored: list[_Scored], hole_fill: float,
+           min_hole_points: float, max_offset: float) -> list[int]:
+    """Candidate cycles that are empty openings inside the chosen face's cycle."""
+    outer = scored[face]
+    own = set(outer.curves.tolist())
+    density = outer.explained.sum() / outer.plane.area
+    reach = max_offset * np.sqrt(outer.plane.area)
+    holes: list[int] = []
+    for i in sorted(range(len(scored)), key=lambda j: -(scored[j].plane.area if scored[j].plane else 0.0)):
+        s = scored[i]
+        if i == face or s.plane is None or s.plane.area <= 0 or own & set(s.curves.tolist()):
+            continue
+        vertices = _plane_vertices(s.plane)
+        _, height = outer.plane.project(vertices)
+        if not outer.plane.contains(vertices).all() or np.abs(height).max() > reach:
+            continue
+        expected = density * s.plane.area
+        if expected < min_hole_points or s.explained.sum() > hole_fill * expected:
+            continue
+        if any(scored[h].plane.contains(vertices).all() for h in holes):
+            continue  # inside a larger hole already kept
+        holes.append(i)
+    return holes
+
+
+def _plane_vertices(plane: CyclePlane) -> np.ndarray:
+    """3D points of a cycle's polygon exterior (from its in-plane coordinates)."""
+    geoms = [plane.polygon] if plane.polygon.geom_type == "Polygon" else list(plane.polygon.geoms)
+    uv = np.concatenate([np.asarray(g.exterior.coords)[:-1] for g in geoms if not g.is_empty] or [np.zeros((0, 2))])
+    return plane.centre + uv @ plane.axes[:2]
+
+
+def _check(bbox_scale: float, box_margin: float, inside_fraction: float, max_chains: int, max_cycles: int,
+           min_coverage: float, coverage_slack: float, max_offset: float, remaining_fraction: float,
+           claimed_overlap: float, hole_fill: float, min_hole_points: float, max_points: int,
+           box_growth: int) -> None:
+    if not (np.isfinite(bbox_scale) and bbox_scale > 0):
+        raise ValueError(f"expected bbox_scale > 0, got {bbox_scale}")
+    for name, value in (("box_margin", box_margin), ("max_offset", max_offset), ("min_hole_points", min_hole_points)):
+        if not (np.isfinite(value) and value >= 0):
+            raise ValueError(f"expected {name} >= 0, got {value}")
+    if not (0 < inside_fraction <= 1):
+        raise ValueError(f"expected inside_fraction in (0, 1], got {inside_fraction}")
+    for name, value in (("min_coverage", min_coverage), ("coverage_slack", coverage_slack),
+                        ("remaining_fraction", remaining_fraction), ("claimed_overlap", claimed_overlap),
+                        ("hole_fill", hole_fill)):
+        if not (0 <= value <= 1):
+            raise ValueError(f"expected {name} in [0, 1], got {value}")
+    for name, value, least in (("max_chains", max_chains, 1), ("max_cycles", max_cycles, 1), ("max_points", max_points, 3),
+                               ("box_growth", box_growth, 0)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < least:
+            raise ValueError(f"expected an integer {name} >= {least}, got {value!r}")

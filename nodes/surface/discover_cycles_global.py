@@ -1,0 +1,151 @@
+"""Cycle discovery without Scribbles over the whole network (the paper's baseline, and the fallback)."""
+from __future__ import annotations
+
+import networkx as nx
+import numpy as np
+
+from nodes.network.curve_network import CurveNetwork
+from s2s_graph.artifacts import Ragged
+
+from ._chains import Chain, chain_cycles, curve_chains
+from ._curve_samples import curve_polylines, cycle_polygon
+from ._cycle_plane import cycle_plane
+from .face_cycles import FaceCycles
+
+
+def discover_cycles_global(
+    network: CurveNetwork,
+    *,
+    capacity: int = 2,
+    complete: bool = True,
+    max_chains: int = 8,
+    max_cycles: int = 20000,
+    max_offset: float = 0.35,
+    spacing: float = 4.0,
+    max_segments: int = 16,
+) -> FaceCycles:
+    """The faces of the whole curve network, found from its graph alone.
+
+    A documented cycle-basis method (the project's issue allows it in place of Zhuang et
+    al.'s routing system):
+
+    1. Curves with an open end are pruned repeatedly; the rest is contracted into chains
+       through degree-2 nodes. A chain that closes on itself (a ring, a window) is a face.
+    2. The other faces are a **minimum-weight cycle basis** of the chain graph
+       (``networkx.minimum_cycle_basis``, weight = chain length), computed on the bipartite
+       graph of nodes and chains so that parallel chains stay distinct.
+    3. **Completion** (``complete``): a cycle basis of a closed solid misses one face (a cube
+       has 6 faces and a basis of 5). Short simple cycles (at most ``max_chains`` chains,
+       ``max_cycles`` enumerated), shortest first, are added while every chain they use is
+       used by fewer than ``capacity`` faces (Zhuang et al.'s capacity, 2 for a manifold
+       curve), unless a face already kept lies in the candidate's polygon (its centre
+       projects inside, within ``max_offset`` × √area of the candidate's plane): that is
+       the outline round faces already found, not a new face.
+
+    Parameters
+    ----------
+    network : CurveNetwork
+    capacity : int
+        Faces a chain may bound.
+    complete : bool
+        Add the faces a cycle basis misses (closed solids).
+    max_chains : int
+        Longest completion candidate, in chains.
+    max_cycles : int
+        Completion candidates enumerated at most.
+    max_offset : float
+        Plane distance for the outline test, in units of √area of the candidate's polygon.
+    spacing : float
+        Curve sample spacing, inkWidths (for the geometric tests).
+    max_segments : int
+        Most segments per sampled curve.
+
+    Returns
+    -------
+    FaceCycles
+        ``method == "global"``, ``face_cluster`` −1, ``face_cost`` the cycle's length in metres.
+    """
+    if isinstance(capacity, bool) or not isinstance(capacity, (int, np.integer)) or capacity < 1:
+        raise ValueError(f"expected an integer capacity >= 1, got {capacity!r}")
+    for name, value in (("max_chains", max_chains), ("max_cycles", max_cycles)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+            raise ValueError(f"expected an integer {name} >= 1, got {value!r}")
+    if not (np.isfinite(max_offset) and max_offset >= 0):
+        raise ValueError(f"expected max_offset >= 0, got {max_offset}")
+    if network.n_curves == 0:
+        return _faces([], [])
+    polylines = curve_polylines(network, spacing=spacing, max_segments=max_segments)
+    length = np.array([np.linalg.norm(np.diff(p, axis=0), axis=1).sum() for p in polylines])
+    chains = curve_chains(network.curve_nodes, np.ones(network.n_curves, bool))
+    chain_length = np.array([length[list(c.curves)].sum() for c in chains])
+    faces: list[tuple[np.ndarray, np.ndarray]] = [
+        (np.array(c.curves, np.int64), np.array(c.reversed, bool)) for c in chains if c.start == c.end
+    ]
+    graph = nx.Graph()
+    for k, chain in enumerate(chains):
+        if chain.start != chain.end:
+            graph.add_edge(("n", chain.start), ("c", k), weight=0.5 * chain_length[k])
+            graph.add_edge(("n", chain.end), ("c", k), weight=0.5 * chain_length[k])
+    basis = nx.minimum_cycle_basis(graph, weight="weight")
+    # Deterministic order: shortest first, ties by the sorted chain ids.
+    basis_chains = sorted((sorted(v[1] for v in cycle if v[0] == "c") for cycle in basis),
+                          key=lambda ks: (round(float(chain_length[ks].sum()), 12), ks))
+    faces += [_walk(chains, ks) for ks in basis_chains]
+    if complete:
+        used = np.zeros(len(chains), np.int64)
+        chain_of_curve = np.empty(network.n_curves, np.int64)
+        for k, chain in enumerate(chains):
+            chain_of_curve[list(chain.curves)] = k
+        for curves, _ in faces:
+            used[np.unique(chain_of_curve[curves])] += 1
+        centres = [cycle_polygon(polylines, c, f)[0].mean(axis=0) for c, f in faces]
+        known = {frozenset(c.tolist()) for c, _ in faces}
+        candidates = chain_cycles(chains, max_chains=max_chains, max_cycles=max_cycles)
+        candidates.sort(key=lambda cf: (round(float(length[cf[0]].sum()), 12), cf[0].tolist()))
+        for curves, flags in candidates:
+            ks = np.unique(chain_of_curve[curves])
+            if frozenset(curves.tolist()) in known or np.any(used[ks] >= capacity):
+                continue
+            polygon, _ = cycle_polygon(polylines, curves, flags)
+            plane = cycle_plane(polygon)
+            if plane.area <= 0:
+                continue
+            _, height = plane.project(np.array(centres))
+            if np.any(plane.contains(np.array(centres)) & (np.abs(height) <= max_offset * np.sqrt(plane.area))):
+                continue
+            faces.append((curves, flags))
+            known.add(frozenset(curves.tolist()))
+            centres.append(polygon.mean(axis=0))
+            used[ks] += 1
+    return _faces(faces, [float(length[c].sum()) for c, _ in faces])
+
+
+def _walk(chains: list[Chain], ks: list[int]) -> tuple[np.ndarray, np.ndarray]:
+    """The basis cycle made of chains *ks*, as curves in walking order."""
+    remaining = list(ks)
+    first = chains[remaining.pop(0)]
+    curves, flags, node = list(first.curves), list(first.reversed), first.end
+    while remaining:
+        i = next(j for j, k in enumerate(remaining) if node in (chains[k].start, chains[k].end))
+        chain = chains[remaining.pop(i)]
+        if chain.start == node:
+            curves += chain.curves
+            flags += chain.reversed
+            node = chain.end
+        else:
+            curves += chain.curves[::-1]
+            flags += [not f for f in chain.reversed[::-1]]
+            node = chain.start
+    return np.array(curves, np.int64), np.array(flags, bool)
+
+
+def _faces(faces: list[tuple[np.ndarray, np.ndarray]], cost: list[float]) -> FaceCycles:
+    return FaceCycles(
+        cycle_curves=Ragged.from_list([c for c, _ in faces], dtype=np.int64),
+        cycle_reversed=Ragged.from_list([f.astype(np.int8) for _, f in faces], dtype=np.int8),
+        face_cycle=np.arange(len(faces), dtype=np.int64),
+        face_holes=Ragged.from_list([np.zeros(0, np.int64) for _ in faces], dtype=np.int64),
+        face_cluster=np.full(len(faces), -1, np.int64),
+        face_cost=np.array(cost, np.float64),
+        method="global",
+    )

@@ -47,8 +47,16 @@ def curve_polylines(network: CurveNetwork, *, spacing: float = 4.0, min_segments
     return out
 
 
-def cycle_polygon(polylines: list[np.ndarray], curves: np.ndarray, reversed_: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def link_polylines(network: CurveNetwork, link_nodes: np.ndarray) -> list[np.ndarray]:
+    """The straight (2, 3) segment of every link between its two nodes (see ``FaceCycles``)."""
+    return [np.asarray(network.node_positions[[int(a), int(b)]], np.float64) for a, b in np.asarray(link_nodes)]
+
+
+def cycle_polygon(polylines: list[np.ndarray], curves: np.ndarray, reversed_: np.ndarray,
+                  links: list[np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The closed polygon of one cycle, its vertices once each.
+
+    Curve ids below 0 are links: −1 − l is ``links[l]`` (from :func:`link_polylines`).
 
     Returns
     -------
@@ -59,7 +67,8 @@ def cycle_polygon(polylines: list[np.ndarray], curves: np.ndarray, reversed_: np
     """
     points, owner = [], []
     for c, r in zip(np.asarray(curves, np.int64), np.asarray(reversed_, bool)):
-        line = polylines[c][::-1] if r else polylines[c]
+        line = polylines[c] if c >= 0 else links[-1 - c]  # type: ignore[index]
+        line = line[::-1] if r else line
         points.append(line[:-1])
         owner.append(np.full(len(line) - 1, c, np.int64))
     return np.concatenate(points), np.concatenate(owner)

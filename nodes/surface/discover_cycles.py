@@ -32,6 +32,8 @@ def discover_cycles(
     max_offset: float = 0.35,
     remaining_fraction: float = 0.2,
     box_growth: int = 2,
+    link_scale: float = 0.5,
+    link_angle: float = np.pi / 4,
     claimed_overlap: float = 0.5,
     hole_fill: float = 0.1,
     min_hole_points: float = 5.0,
@@ -71,6 +73,13 @@ def discover_cycles(
        face and its neighbour explains the same points). Cycles of which more than
        ``claimed_overlap`` of the explained vertices are already explained are skipped.
        Selection stops when under ``remaining_fraction`` of the vertices are unexplained.
+    4b. **Gaps.** When no cycle qualifies in any box, the search is repeated with *links*:
+       each open end of the local curves (a node with one of them) is joined by a straight
+       segment to the nearest local node ahead of it — within ``link_angle`` of the end's
+       direction and ``link_scale`` × the diagonal of the cluster's box — other than its
+       curve's other end (our addition: an edge drawn only part of its length, or a junction
+       left open, would otherwise leave the face the Scribbles mark without a cycle). Links
+       are stored in ``FaceCycles.link_nodes``; a cycle refers to them by negative ids.
     5. **Holes (openings).** Another cycle of the local network is a hole of a chosen face
        when it shares no curve with the face's cycle, lies in the face's polygon and plane
        (its vertices project inside, within ``max_offset`` × √area of the plane), and the
@@ -94,6 +103,10 @@ def discover_cycles(
         inkWidths added to the box on every side.
     box_growth : int
         Times the box may be enlarged when no cycle qualifies.
+    link_scale : float
+        Longest link, as a fraction of the diagonal of the cluster's Scribble box (0: no links).
+    link_angle : float
+        Largest angle between an open end's direction and its link, radians in (0, π].
     inside_fraction : float in (0, 1]
         Least share of a curve's samples in the box for the curve to be local.
     max_chains : int
@@ -128,6 +141,10 @@ def discover_cycles(
     """
     _check(bbox_scale, box_margin, inside_fraction, max_chains, max_cycles, min_coverage, coverage_slack,
            max_offset, remaining_fraction, claimed_overlap, hole_fill, min_hole_points, max_points, box_growth)
+    if not (np.isfinite(link_scale) and link_scale >= 0):
+        raise ValueError(f"expected link_scale >= 0, got {link_scale}")
+    if not (np.isfinite(link_angle) and 0 < link_angle <= np.pi):
+        raise ValueError(f"expected link_angle in (0, pi], got {link_angle}")
     if len(scribbles.stroke_index) and int(np.max(scribbles.stroke_index)) >= len(sketch.ink_width):
         raise ValueError(f"sketch {sketch.sketch_id}: expected Scribble stroke rows below {len(sketch.ink_width)}, "
                          f"got {int(np.max(scribbles.stroke_index))} (clusters of another sketch?)")
@@ -138,6 +155,12 @@ def discover_cycles(
     cycle_ids: dict[frozenset[int], int] = {}
     faces: list[tuple[int, list[int], int, float]] = []  # (outer cycle, hole cycles, cluster, cost)
     dropped: list[str] = []
+
+    links: dict[tuple[int, int], int] = {}
+
+    def link_id(pair: np.ndarray) -> int:
+        key = (int(pair[0]), int(pair[1]))
+        return links.setdefault(key, len(links))
 
     def cycle_index(curves: np.ndarray, flags: np.ndarray) -> int:
         key = frozenset(curves.tolist())
@@ -153,17 +176,33 @@ def discover_cycles(
             points = points[np.linspace(0, len(points) - 1, max_points).round().astype(np.int64)]
         width = float(np.mean(sketch.ink_width[rows]))
         lo, hi = points.min(axis=0), points.max(axis=0)
-        for growth in range(box_growth + 1):
-            half = 0.5 * (hi - lo) * bbox_scale ** (growth + 1) + box_margin * width
-            inside = np.all(np.abs(samples - 0.5 * (lo + hi)) <= half, axis=1)
-            share = np.bincount(sample_curve[inside], minlength=len(polylines)) / np.maximum(
-                np.bincount(sample_curve, minlength=len(polylines)), 1)
-            local = curve_chains(network.curve_nodes, share >= inside_fraction) if len(polylines) else []
-            candidates = chain_cycles(local, max_chains=max_chains, max_cycles=max_cycles)
-            component = _components(local)
-            scored = [_score(polylines, c, f, points, max_offset, component) for c, f in candidates]
-            chosen = _cover(scored, len(points), min_coverage, coverage_slack, remaining_fraction, claimed_overlap)
+        chosen: list[tuple[int, float]] = []
+        for with_links in (False, True) if link_scale > 0 else (False,):
+            for growth in range(box_growth + 1):
+                half = 0.5 * (hi - lo) * bbox_scale ** (growth + 1) + box_margin * width
+                inside = np.all(np.abs(samples - 0.5 * (lo + hi)) <= half, axis=1)
+                share = np.bincount(sample_curve[inside], minlength=len(polylines)) / np.maximum(
+                    np.bincount(sample_curve, minlength=len(polylines)), 1)
+                keep = share >= inside_fraction
+                ends, lines = network.curve_nodes, polylines
+                if with_links:
+                    pairs = _gap_links(network, polylines, keep, link_scale * float(np.linalg.norm(hi - lo)), link_angle)
+                    if not len(pairs):
+                        continue
+                    ends = np.vstack([network.curve_nodes, pairs])
+                    lines = polylines + [network.node_positions[list(p)] for p in pairs]
+                    keep = np.concatenate([keep, np.ones(len(pairs), bool)])
+                local = curve_chains(ends, keep) if len(lines) else []
+                candidates = chain_cycles(local, max_chains=max_chains, max_cycles=max_cycles)
+                component = _components(local)
+                scored = [_score(lines, c, f, points, max_offset, component) for c, f in candidates]
+                chosen = _cover(scored, len(points), min_coverage, coverage_slack, remaining_fraction, claimed_overlap)
+                if chosen:
+                    break
             if chosen:
+                if with_links:  # pseudo-curves C + j become links (−1 − link id)
+                    candidates = [(np.array([c if c < network.n_curves else -1 - link_id(pairs[c - network.n_curves])
+                                             for c in curves.tolist()], np.int64), flags) for curves, flags in candidates]
                 break
         if not chosen:
             dropped.append(f"cluster {k}: no cycle of the local network ({len(candidates)} candidates from "
@@ -188,6 +227,7 @@ def discover_cycles(
         face_cost=np.array([f[3] for f in faces], np.float64),
         method="scribble",
         dropped=tuple(dropped),
+        link_nodes=np.array(sorted(links, key=links.get), np.int64).reshape(-1, 2),
     )
 
 
@@ -198,6 +238,37 @@ class _Scored:
 
     def __init__(self, curves: np.ndarray, plane: CyclePlane | None, explained: np.ndarray, admissible: bool):
         self.curves, self.plane, self.explained, self.admissible = curves, plane, explained, admissible
+
+
+def _gap_links(network: CurveNetwork, polylines: list[np.ndarray], keep: np.ndarray, reach: float,
+               angle: float) -> np.ndarray:
+    """(L, 2) node pairs: each open end of the local curves to the nearest local node ahead of it.
+
+    An open end is a node with one kept curve; its direction is that curve's last sample
+    step; a node ahead lies within *angle* of it and *reach* metres; the curve's own other
+    end is not a candidate. Pairs are sorted (a < b) and unique.
+    """
+    ends = network.curve_nodes[keep]
+    curves = np.flatnonzero(keep)
+    degree = np.bincount(ends.ravel(), minlength=len(network.node_positions))
+    nodes = np.unique(ends)
+    positions = network.node_positions
+    pairs: set[tuple[int, int]] = set()
+    for c, (a, b) in zip(curves, ends):
+        for node, other, line in ((a, b, polylines[c]), (b, a, polylines[c][::-1])):
+            if degree[node] != 1:
+                continue
+            direction = line[0] - line[1]
+            norm = float(np.linalg.norm(direction))
+            if norm <= 0:
+                continue
+            gap = positions[nodes] - positions[node]
+            d = np.linalg.norm(gap, axis=1)
+            ok = (nodes != node) & (nodes != other) & (d <= reach) & (gap @ direction >= np.cos(angle) * d * norm)
+            if ok.any():
+                j = int(nodes[ok][np.lexsort((nodes[ok], d[ok]))[0]])
+                pairs.add((min(int(node), j), max(int(node), j)))
+    return np.array(sorted(pairs), np.int64).reshape(-1, 2)
 
 
 def _components(chains: list[Chain]) -> dict[int, int]:
@@ -224,8 +295,8 @@ def _score(polylines: list[np.ndarray], curves: np.ndarray, flags: np.ndarray, p
     own = set(curves.tolist())
     mine = component[int(curves[0])]
     for c, root in component.items():
-        if root != mine or c in own or len(polylines[c]) < 3:
-            continue
+        if root != mine or c in own or len(polylines[c]) < 3 or np.allclose(polylines[c][0], polylines[c][-1]):
+            continue  # a loop hanging off a node cannot split the face
         interior = polylines[c][1:-1]
         _, h = plane.project(interior)
         if np.mean(plane.contains(interior) & (np.abs(h) <= reach)) > 0.5:

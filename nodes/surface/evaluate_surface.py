@@ -25,6 +25,7 @@ def evaluate_surface(
     fscore_fraction: float = 0.01,
     seed: int = 0,
     faces: str = "marked",
+    distance: str = "mesh",
 ) -> dict[str, Any]:
     """Score one sketch's surface against its ground truth.
 
@@ -54,10 +55,15 @@ def evaluate_surface(
 
     **Surface.** ``samples`` points are drawn uniformly by area on each mesh (the
     recovered one and the GT mesh; open3d's ``sample_points_uniformly`` with
-    ``open3d.utility.random.seed(seed)``); distances by KD-tree. ``chamfer`` = the mean of
-    the two directions' mean nearest distances / the GT bounding-box diagonal; with d =
-    ``fscore_fraction`` × diagonal, precision = share of recovered samples within d of the GT
-    samples, recall = the converse, and ``fscore_1pct`` their F1. Without a recovered
+    ``open3d.utility.random.seed``: *seed* for the recovered mesh, *seed* + 1 for the GT).
+    With ``distance="mesh"`` (default) each sample's distance is to the other *mesh* (exact point–triangle distance, open3d's
+    ``RaycastingScene.compute_distance``); with ``distance="points"`` to the other mesh's
+    *samples* (KD-tree), which never reaches 0: two samplings of one surface of area A lie
+    about ½·√(A / samples) apart (1.1 cm for 10 m² and 20,000 samples, 0.45 % of a 2.5 m
+    diagonal — as large as the differences being measured). ``chamfer`` = the mean of the
+    two directions' mean distances / the GT bounding-box diagonal; with d =
+    ``fscore_fraction`` × diagonal, precision = share of recovered samples within d of the GT,
+    recall = the converse, and ``fscore_1pct`` their F1. Without a recovered
     triangle, ``chamfer`` is None (counted in the dataset table as an empty surface) and the
     F-score 0.
 
@@ -79,6 +85,8 @@ def evaluate_surface(
         Seed of the surface sampling.
     faces : {"marked", "all"}
         The GT faces scored against (see **Which faces**).
+    distance : {"mesh", "points"}
+        Sample-to-mesh or sample-to-sample distances (see **Surface**).
 
     Returns
     -------
@@ -87,7 +95,9 @@ def evaluate_surface(
         ``face_f1``, ``holes_covered``, ``n_holes``, ``chamfer`` (fraction of the diagonal),
         ``fscore_1pct``, ``surface_precision``, ``surface_recall``, ``n_patches``, ``n_faces``
         (scored against), ``n_faces_all``,
-        ``n_scribble_strokes``, ``n_scribble_misclassified``, ``tau`` (metres), ``diagonal``.
+        ``n_scribble_strokes``, ``n_scribble_misclassified``, ``tau`` (metres), ``diagonal``,
+        and what the scored faces are: ``openings`` (a GT hole), ``non_manifold`` (a GT edge
+        on three or more of them), ``curved_canvas`` (one on a sphere or cylinder canvas).
     """
     gt = sketch.ground_truth
     if gt is None:
@@ -102,17 +112,30 @@ def evaluate_surface(
         raise ValueError(f"expected fscore_fraction in (0, 1), got {fscore_fraction}")
     if faces not in ("marked", "all"):
         raise ValueError(f"expected faces in ('marked', 'all'), got {faces!r}")
+    if distance not in ("mesh", "points"):
+        raise ValueError(f"expected distance in ('mesh', 'points'), got {distance!r}")
     tau = tau_scale * float(np.median(sketch.ink_width))
     stroke_face = np.asarray(gt.stroke_face, np.int64)
     n_all = len(gt.face_cycles)
     marked = np.unique(stroke_face[stroke_face >= 0])
     chosen = marked if faces == "marked" and len(marked) else np.arange(n_all)
-    out: dict[str, Any] = {"tau": tau, "n_faces_all": n_all}
+    out: dict[str, Any] = {"tau": tau, "n_faces_all": n_all, **_kind(gt, chosen)}
     out.update(_scribble_scores(scribbles, stroke_face))
     out.update(_face_scores(patches, gt, chosen, tau, boundary_share))
-    out.update(_surface_scores(patches, gt, chosen, samples, fscore_fraction, seed))
+    out.update(_surface_scores(patches, gt, chosen, samples, fscore_fraction, seed, distance))
     out["n_patches"] = patches.n_patches
     return out
+
+
+def _kind(gt: Any, chosen: np.ndarray) -> dict[str, bool]:
+    """What the scored faces are: with openings, non-manifold (an edge on 3+ faces), on curved canvases."""
+    from nodes.sketch.model import CANVAS_TYPES
+
+    uses = np.bincount(np.concatenate([np.asarray(gt.face_cycles[f], np.int64) for f in chosen] or [np.zeros(0, np.int64)]),
+                       minlength=len(gt.edge_vertices))
+    curved = [CANVAS_TYPES.index("sphere"), CANVAS_TYPES.index("cylinder")]
+    return {"openings": bool(np.isin(gt.hole_face, chosen).any()), "non_manifold": bool((uses >= 3).any()),
+            "curved_canvas": bool(np.isin(np.asarray(gt.face_canvas_type)[chosen], curved).any())}
 
 
 def _scribble_scores(scribbles: ScribbleClusters, stroke_face: np.ndarray) -> dict[str, Any]:
@@ -175,7 +198,7 @@ def _face_scores(patches: Patches, gt: Any, chosen: np.ndarray, tau: float, boun
 
 
 def _surface_scores(patches: Patches, gt: Any, chosen: np.ndarray, samples: int, fraction: float,
-                    seed: int) -> dict[str, Any]:
+                    seed: int, distance: str) -> dict[str, Any]:
     gt_vertices = np.asarray(gt.mesh_vertices, np.float64)
     gt_triangles = np.asarray(gt.mesh_triangles, np.int64)[np.isin(gt.mesh_face, chosen)]
     diagonal = float(np.linalg.norm(gt_vertices.max(axis=0) - gt_vertices.min(axis=0))) if len(gt_vertices) else 0.0
@@ -184,13 +207,26 @@ def _surface_scores(patches: Patches, gt: Any, chosen: np.ndarray, samples: int,
     if not len(patches.triangles) or not len(gt_triangles) or diagonal <= 0:
         return empty
     ours = _sample(patches.vertices, patches.triangles, samples, seed)
-    theirs = _sample(gt_vertices, gt_triangles, samples, seed)
-    to_gt, _ = cKDTree(theirs).query(ours)
-    to_ours, _ = cKDTree(ours).query(theirs)
+    theirs = _sample(gt_vertices, gt_triangles, samples, seed + 1)  # independent of ours
+    if distance == "points":
+        to_gt, _ = cKDTree(theirs).query(ours)
+        to_ours, _ = cKDTree(ours).query(theirs)
+    else:
+        to_gt = _to_mesh(ours, gt_vertices, gt_triangles)
+        to_ours = _to_mesh(theirs, patches.vertices, patches.triangles)
     d = fraction * diagonal
     precision, recall = float(np.mean(to_gt <= d)), float(np.mean(to_ours <= d))
     return {"chamfer": float(0.5 * (to_gt.mean() + to_ours.mean()) / diagonal), "fscore_1pct": f1(precision, recall),
             "surface_precision": precision, "surface_recall": recall, "diagonal": diagonal}
+
+
+def _to_mesh(points: np.ndarray, vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """(n,) exact distance from each point to the triangle mesh (open3d, float32 inside)."""
+    import open3d as o3d
+
+    scene = o3d.t.geometry.RaycastingScene()
+    scene.add_triangles(o3d.core.Tensor(np.asarray(vertices, np.float32)), o3d.core.Tensor(np.asarray(triangles, np.uint32)))
+    return scene.compute_distance(o3d.core.Tensor(np.asarray(points, np.float32))).numpy().astype(np.float64)
 
 
 def _sample(vertices: np.ndarray, triangles: np.ndarray, n: int, seed: int) -> np.ndarray:

@@ -1,7 +1,7 @@
 """Cycles of the curve network that bound faces (output of cycle discovery)."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -17,7 +17,9 @@ class FaceCycles:
 
     A cycle is a closed walk over network curves: curve ``cycle_curves[i][k]`` is traversed
     from its start node to its end node (``curve_nodes[c]``) unless ``cycle_reversed[i][k]``,
-    and each curve ends where the next one starts.
+    and each curve ends where the next one starts. A negative id −1 − l stands for *link* l,
+    a straight segment between the nodes ``link_nodes[l]`` that bridges a gap the network
+    leaves open (see :func:`~nodes.surface.discover_cycles.discover_cycles`).
 
     Attributes
     ----------
@@ -37,6 +39,8 @@ class FaceCycles:
         ``"scribble"`` (guided by Scribble clusters) or ``"global"``.
     dropped : tuple of str
         One line per Scribble cluster for which no face was kept, with the reason.
+    link_nodes : (L, 2) int64
+        End nodes of every link (first → second is its forward direction).
     """
 
     cycle_curves: Ragged
@@ -47,8 +51,14 @@ class FaceCycles:
     face_cost: np.ndarray
     method: str
     dropped: tuple[str, ...] = ()
+    link_nodes: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), np.int64))
 
     def __post_init__(self) -> None:
+        if np.ndim(self.link_nodes) != 2 or np.shape(self.link_nodes)[1] != 2:
+            raise ValueError(f"expected link_nodes of shape (L, 2), got {np.shape(self.link_nodes)}")
+        values = np.asarray(self.cycle_curves.values)
+        if len(values) and values.min() < -len(self.link_nodes):
+            raise ValueError(f"expected link ids -1..-{len(self.link_nodes)}, got {values.min()}")
         if len(self.cycle_reversed) != len(self.cycle_curves) or not np.array_equal(
             self.cycle_reversed.offsets, self.cycle_curves.offsets
         ):

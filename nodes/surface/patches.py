@@ -25,7 +25,8 @@ class Patches:
     patch_face : (P,) int64
         Face (index into the ``FaceCycles``) each patch triangulates.
     patch_curves : Ragged of (l_p,) int64
-        Curve ids of each patch's outer boundary, in walking order.
+        Curve ids of each patch's outer boundary, in walking order (negative: the links of
+        the ``FaceCycles``, −1 − l).
     hole_curves : Ragged of (l_h,) int64
         Curve ids of every hole's boundary.
     hole_patch : (H,) int64

@@ -44,6 +44,11 @@ def surface_scores(
                              "in only one of them")
     ids = sorted(evaluations)
     out: dict[str, Any] = {}
+
+    def _mean(values: list[Any]) -> float | None:
+        finite = [float(v) for v in values if v is not None and np.isfinite(v)]
+        return float(np.mean(finite)) if finite else None
+
     for suffix, table, keys in (("", evaluations, MEAN_KEYS), ("_global", global_evaluations, VARIANT_KEYS),
                                 ("_flat", flat_evaluations, VARIANT_KEYS)):
         rows = [table[i] for i in ids]
@@ -58,6 +63,21 @@ def surface_scores(
     out["holes_covered"] = int(sum(evaluations[i]["holes_covered"] for i in ids))
     out["holes_covered_global"] = int(sum(global_evaluations[i]["holes_covered"] for i in ids))
     out["n_holes"] = int(sum(evaluations[i]["n_holes"] for i in ids))
+    # the two comparisons, on the sketches they concern
+    hard = [i for i in ids if evaluations[i].get("openings") or evaluations[i].get("non_manifold")]
+    curved = [i for i in ids if evaluations[i].get("curved_canvas")]
+    out["openings_or_non_manifold"] = {
+        "sketches": hard,
+        "face_f1": _mean([evaluations[i]["face_f1"] for i in hard]),
+        "face_f1_global": _mean([global_evaluations[i]["face_f1"] for i in hard]),
+    }
+    out["curved_canvas"] = {
+        "sketches": curved,
+        "chamfer": _mean([evaluations[i]["chamfer"] for i in curved]),
+        "chamfer_flat": _mean([flat_evaluations[i]["chamfer"] for i in curved]),
+        "fscore_1pct": _mean([evaluations[i]["fscore_1pct"] for i in curved]),
+        "fscore_1pct_flat": _mean([flat_evaluations[i]["fscore_1pct"] for i in curved]),
+    }
     out["n_sketches"] = len(ids)
     out["sketches"] = [{"id": i, **dict(evaluations[i]), "global": dict(global_evaluations[i]),
                         "flat": dict(flat_evaluations[i])} for i in ids]

@@ -161,6 +161,8 @@ def triangulate_patches(
     _check_inputs(network, cycles, scribbles, sketch)
     polylines = curve_polylines(network, spacing=spacing, max_segments=int(max_segments))
     vertices, curve_ids = _vertex_table(network, polylines)
+    # links (negative ids −1 − l) bridge gaps between two nodes: a single boundary segment
+    curve_ids += [np.asarray(pair, np.int64) for pair in cycles.link_nodes[::-1]]
     cycle_ids = [_cycle_ids(cycles, curve_ids, i) for i in range(len(cycles.cycle_curves))]
     cluster_rows = np.asarray(scribbles.stroke_index, np.int64)
     cluster_of = np.asarray(scribbles.cluster, np.int64)
@@ -185,8 +187,8 @@ def triangulate_patches(
             continue
         holes = [int(h) for h in cycles.face_holes[f] if _ring_ok(vertices[cycle_ids[int(h)]])]
         rings = [outer] + [cycle_ids[h] for h in holes]
-        curves = [int(c) for ring in [outer_cycle, *holes] for c in cycles.cycle_curves[ring]]
-        face_width = max(float(np.median(width[curves])), 1e-12)
+        curves = [int(c) for ring in [outer_cycle, *holes] for c in cycles.cycle_curves[ring] if c >= 0]
+        face_width = max(float(np.median(width[curves])), 1e-12) if curves else 1e-12
         result = _triangulate_face(vertices, rings, cluster, face_width, sketch, scribbles, planar_tolerance,
                                    dihedral_resolution, canvas_aware, canvas_tolerance, refine_length)
         if isinstance(result, str):
@@ -327,8 +329,13 @@ def _cycle_ids(cycles: FaceCycles, curve_ids: list[np.ndarray], i: int) -> np.nd
 def _check_inputs(network: CurveNetwork, cycles: FaceCycles, scribbles: ScribbleClusters, sketch: Sketch) -> None:
     c, n_cycles = network.n_curves, len(cycles.cycle_curves)
     values = np.asarray(cycles.cycle_curves.values)
-    if len(values) and (values.min() < 0 or values.max() >= c):
-        raise ValueError(f"expected cycle curve ids in 0..{c - 1}, got {values.min()}..{values.max()}")
+    n_links = len(cycles.link_nodes)
+    if len(values) and (values.min() < -n_links or values.max() >= c):
+        raise ValueError(f"expected cycle curve ids in {-n_links}..{c - 1} (negative: links), got "
+                         f"{values.min()}..{values.max()}")
+    if n_links and (np.min(cycles.link_nodes) < 0 or np.max(cycles.link_nodes) >= len(network.node_positions)):
+        raise ValueError(f"expected link nodes in 0..{len(network.node_positions) - 1}, got "
+                         f"{np.min(cycles.link_nodes)}..{np.max(cycles.link_nodes)}")
     used = np.concatenate([np.asarray(cycles.face_cycle), np.asarray(cycles.face_holes.values)]).astype(np.int64)
     if len(used) and (used.min() < 0 or used.max() >= n_cycles):
         raise ValueError(f"expected face cycle ids in 0..{n_cycles - 1}, got {used.min()}..{used.max()}")

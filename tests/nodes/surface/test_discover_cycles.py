@@ -80,6 +80,22 @@ def test_dangling_curves_in_the_box_make_no_cycle():
     assert _faces(result) == [{0, 1, 2, 3}]
 
 
+def _open_square():
+    """The square with its top edge drawn only 60 % of the way (node 4 is a free end)."""
+    nodes = [[-0.2, -0.2, 0], [0.2, -0.2, 0], [0.2, 0.2, 0], [-0.2, 0.2, 0], [-0.04, 0.2, 0]]
+    return make_network(nodes, [(0, 1), (1, 2), (2, 4), (3, 0)])
+
+
+def test_a_gap_in_the_boundary_is_bridged_by_a_link():
+    net = _open_square()
+    result = _run(net, [zigzag([-0.2, -0.2, 0], [0.4, 0, 0], [0, 0.4, 0])], [0])
+    assert result.n_faces == 1 and result.link_nodes.tolist() == [[3, 4]]
+    assert sorted(result.cycle_curves[0].tolist()) == [-1, 0, 1, 2, 3]
+    assert _run(net, [zigzag([-0.2, -0.2, 0], [0.4, 0, 0], [0, 0.4, 0])], [0], link_scale=0.0).n_faces == 0
+    # a closed cycle is preferred: no link where the network has the face
+    assert _run(square(), [zigzag([-0.2, -0.2, 0], [0.4, 0, 0], [0, 0.4, 0])], [0]).link_nodes.shape == (0, 2)
+
+
 def test_least_area_cycle_that_explains_the_scribbles_wins():
     net = make_network(SPLIT_NODES, SPLIT_CURVES)
     left = zigzag(SPLIT_NODES[0], SPLIT_NODES[1] - SPLIT_NODES[0], SPLIT_NODES[5] - SPLIT_NODES[0])
@@ -142,6 +158,8 @@ def test_deterministic():
         ({"max_cycles": 2.5}, "integer max_cycles >= 1"),
         ({"max_points": 2}, "integer max_points >= 3"),
         ({"max_offset": float("nan")}, "max_offset >= 0"),
+        ({"link_scale": -1.0}, "link_scale >= 0"),
+        ({"link_angle": 0.0}, r"link_angle in \(0, pi\]"),
     ],
 )
 def test_invalid_parameters(kw, match):

@@ -77,8 +77,12 @@ def test_the_exact_surface_scores_perfectly():
     out = evaluate_surface(_patches(RING), scribble_clusters([0, 0, 0]), _sketch(), samples=4000)
     assert out["face_precision"] == out["face_recall"] == out["face_f1"] == 1.0
     assert out["holes_covered"] == 0 and out["n_holes"] == 1
-    assert out["chamfer"] < 0.01 and out["fscore_1pct"] > 0.95
+    assert out["chamfer"] < 1e-6 and out["fscore_1pct"] == 1.0
+    # sample-to-sample distances never reach 0: two samplings of one surface lie apart
+    points = evaluate_surface(_patches(RING), scribble_clusters([0, 0, 0]), _sketch(), samples=4000, distance="points")
+    assert 1e-3 < points["chamfer"] < 0.01
     assert out["scribble_ari"] == 1.0 and out["scribble_purity"] == 1.0
+    assert out["openings"] is True and out["non_manifold"] is False and out["curved_canvas"] is False
 
 
 def test_a_covered_window_is_counted_and_costs_surface_precision():
@@ -125,6 +129,7 @@ def test_deterministic_for_a_seed():
         ({"boundary_share": 0.0}, r"boundary_share in \(0, 1\]"),
         ({"samples": 5}, "integer samples >= 10"),
         ({"fscore_fraction": 1.0}, r"fscore_fraction in \(0, 1\)"),
+        ({"distance": "kd"}, r"expected distance in \('mesh', 'points'\)"),
     ],
 )
 def test_invalid_parameters(kw, match):

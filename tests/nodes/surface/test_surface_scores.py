@@ -39,3 +39,15 @@ def test_all_empty_gives_no_chamfer():
 def test_invalid_inputs(ours, other, match):
     with pytest.raises(ValueError, match=match):
         surface_scores(ours, other, other)
+
+
+def test_subsets_of_the_two_comparisons():
+    ours = {"a": {**_row(0.9), "openings": True, "non_manifold": False, "curved_canvas": False},
+            "b": {**_row(0.8, 0.02), "openings": False, "non_manifold": False, "curved_canvas": True}}
+    glob = {"a": _row(0.5), "b": _row(0.7)}
+    flat = {"a": _row(0.9), "b": _row(0.8, 0.05)}
+    out = surface_scores(ours, glob, flat)
+    assert out["openings_or_non_manifold"]["sketches"] == ["a"]
+    assert out["openings_or_non_manifold"]["face_f1_global"] == pytest.approx(0.5)
+    assert out["curved_canvas"]["sketches"] == ["b"]
+    assert out["curved_canvas"]["chamfer"] == pytest.approx(0.02) and out["curved_canvas"]["chamfer_flat"] == pytest.approx(0.05)

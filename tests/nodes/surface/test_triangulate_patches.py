@@ -119,6 +119,22 @@ def test_square_is_one_patch_of_its_area_bounded_by_the_curve_samples():
     assert np.all(_areas(patches.vertices, patches.triangles) > 1e-6)  # no degenerate triangle
 
 
+def test_a_link_closes_a_gap_with_one_boundary_segment():
+    from nodes.surface.discover_cycles import discover_cycles
+
+    nodes = [[-0.2, -0.2, 0], [0.2, -0.2, 0], [0.2, 0.2, 0], [-0.2, 0.2, 0], [-0.04, 0.2, 0]]
+    net = make_network(nodes, [(0, 1), (1, 2), (2, 4), (3, 0)])  # the top edge stops 60 % of the way
+    strokes = [zigzag([-0.2, -0.2, 0], [0.4, 0, 0], [0, 0.4, 0])]
+    sketch, clusters = make_sketch(strokes, widths=[W]), scribble_clusters([0])
+    cycles = discover_cycles(net, clusters, sketch)
+    assert cycles.link_nodes.tolist() == [[3, 4]]
+    patches = triangulate_patches(net, cycles, clusters, sketch)
+    assert patches.n_patches == 1 and -1 in patches.patch_curves[0].tolist()
+    assert _areas(patches.vertices, patches.triangles).sum() == pytest.approx(0.4 * 0.4, rel=1e-9)
+    gap = tuple(sorted((tuple(net.node_positions[3]), tuple(net.node_positions[4]))))
+    assert gap in _boundary_edges(patches)  # the link is one segment between its two nodes
+
+
 def test_vertex_table_is_nodes_then_curve_interiors():
     net = square()
     clusters, sketch = _no_scribbles()

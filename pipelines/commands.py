@@ -1,4 +1,4 @@
-"""The domain subcommands of ``s2s`` (sketch import, the dataset, the classifier, the network), registered into the CLI."""
+"""The domain subcommands of ``s2s`` (sketch import, the dataset, the classifier, the network, the surface), registered into the CLI."""
 from __future__ import annotations
 
 import argparse
@@ -22,3 +22,7 @@ def register(sub: Any, benches: dict[str, Callable[[argparse.Namespace], dict[st
 
     add_network_command(sub, common)
     benches["network"] = bench_network
+    from .cli_surface import add_surface_command, bench_surface
+
+    add_surface_command(sub, common)
+    benches["surface"] = bench_surface

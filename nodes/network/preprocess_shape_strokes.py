@@ -61,6 +61,7 @@ import numpy as np
 from scipy.interpolate import BSpline, splprep
 
 from nodes.classify.stroke_types import StrokeTypes
+from nodes.sketch._checks import checked_strokes
 from nodes.sketch.model import SHAPE, Sketch
 from nodes.tolerance import ZERO_LENGTH
 from s2s_graph.artifacts import Ragged
@@ -461,37 +462,9 @@ def _check_corner_parameters(corner_angle: float, corner_window: float, min_piec
 def _check_inputs(sketch: Sketch, types: StrokeTypes
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
     """Validated (offsets, positions, ink_width, timestamps or None) of *sketch*."""
-    name = f"sketch {sketch.sketch_id!r}"
-    offsets = np.asarray(sketch.offsets)
-    positions = np.asarray(sketch.positions, dtype=np.float64)
-    if positions.ndim != 2 or positions.shape[1] != 3:
-        raise ValueError(f"{name}: expected positions of shape (V, 3), got {positions.shape}")
-    v = len(positions)
-    if offsets.ndim != 1 or offsets.size == 0 or offsets.dtype.kind not in "iu":
-        raise ValueError(f"{name}: expected integer offsets of shape (n + 1,), got {offsets.dtype}{offsets.shape}")
-    offsets = offsets.astype(np.int64)
-    if offsets[0] != 0 or offsets[-1] != v or np.any(np.diff(offsets) < 0):
-        raise ValueError(f"{name}: expected non-decreasing offsets from 0 to {v}, "
-                         f"got {offsets[:3].tolist()}…{offsets[-1:].tolist()}")
-    if not np.all(np.isfinite(positions)):
-        raise ValueError(f"{name}: expected finite positions, got {int(np.sum(~np.isfinite(positions)))} "
-                         "non-finite values")
-    n = len(offsets) - 1
-    for field, shape in (("stroke_id", (n,)), ("ink_width", (n,)), ("timestamps", (v,)), ("canvas_id", (n,))):
-        value = getattr(sketch, field)
-        if (value is not None or field in ("stroke_id", "ink_width")) and np.shape(value) != shape:
-            raise ValueError(f"{name}: expected {field} of shape {shape}, got {np.shape(value)}")
-    width = np.asarray(sketch.ink_width, dtype=np.float64)
-    if not np.all(np.isfinite(width) & (width > 0)):
-        raise ValueError(f"{name}: expected positive finite ink_width, got min {width.min()}")
+    offsets, positions, width = checked_strokes(sketch, types, fields=(("timestamps", "v"), ("canvas_id", "n")))
     times = None if sketch.timestamps is None else np.asarray(sketch.timestamps, dtype=np.float64)
     if times is not None and not np.all(np.isfinite(times)):
-        raise ValueError(f"{name}: expected finite timestamps, got {int(np.sum(~np.isfinite(times)))} non-finite")
-    ids = np.asarray(sketch.stroke_id)
-    type_ids = np.asarray(types.stroke_id)
-    if type_ids.shape != ids.shape or not np.array_equal(type_ids, ids):
-        raise ValueError(f"{name}: expected stroke types for its {n} stroke ids {ids[:5].tolist()}…, "
-                         f"got {type_ids.size} ids {type_ids[:5].tolist()}…")
-    if np.shape(types.predicted) != (n,):
-        raise ValueError(f"{name}: expected predicted types of shape ({n},), got {np.shape(types.predicted)}")
+        raise ValueError(f"sketch {sketch.sketch_id!r}: expected finite timestamps, got "
+                         f"{int(np.sum(~np.isfinite(times)))} non-finite")
     return offsets, positions, width, times

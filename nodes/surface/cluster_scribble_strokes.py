@@ -9,6 +9,7 @@ from scipy.spatial import cKDTree
 from nodes.classify.stroke_types import StrokeTypes
 from nodes.network._dbscan import candidate_pairs, dbscan_clusters
 from nodes.network.preprocessed_strokes import PreprocessedStrokes
+from nodes.sketch._checks import checked_strokes
 from nodes.sketch.model import CANVAS_TYPES, SCRIBBLE, Sketch
 
 from .scribble_clusters import ScribbleClusters
@@ -252,36 +253,7 @@ def _check_sketch(sketch: Sketch, types: StrokeTypes
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None, np.ndarray | None]:
     """Validated (offsets, positions, ink_width, canvas type codes or None, canvas centres or None)."""
     name = f"sketch {sketch.sketch_id!r}"
-    offsets = np.asarray(sketch.offsets)
-    positions = np.asarray(sketch.positions, dtype=np.float64)
-    if positions.ndim != 2 or positions.shape[1] != 3:
-        raise ValueError(f"{name}: expected positions of shape (V, 3), got {positions.shape}")
-    v = len(positions)
-    if offsets.ndim != 1 or offsets.size == 0 or offsets.dtype.kind not in "iu":
-        raise ValueError(f"{name}: expected integer offsets of shape (n + 1,), got {offsets.dtype}{offsets.shape}")
-    offsets = offsets.astype(np.int64)
-    if offsets[0] != 0 or offsets[-1] != v or np.any(np.diff(offsets) < 0):
-        raise ValueError(f"{name}: expected non-decreasing offsets from 0 to {v}, "
-                         f"got {offsets[:3].tolist()}…{offsets[-1:].tolist()}")
-    if not np.all(np.isfinite(positions)):
-        raise ValueError(f"{name}: expected finite positions, got {int(np.sum(~np.isfinite(positions)))} "
-                         "non-finite values")
-    n = len(offsets) - 1
-    for field, shape in (("stroke_id", (n,)), ("ink_width", (n,)), ("canvas_type", (n,)),
-                         ("canvas_transform", (n, 4, 4))):
-        value = getattr(sketch, field)
-        if (value is not None or field in ("stroke_id", "ink_width")) and np.shape(value) != shape:
-            raise ValueError(f"{name}: expected {field} of shape {shape}, got {np.shape(value)}")
-    width = np.asarray(sketch.ink_width, dtype=np.float64)
-    if n and not np.all(np.isfinite(width) & (width > 0)):
-        raise ValueError(f"{name}: expected positive finite ink_width, got min {width.min()}")
-    ids = np.asarray(sketch.stroke_id)
-    type_ids = np.asarray(types.stroke_id)
-    if type_ids.shape != ids.shape or not np.array_equal(type_ids, ids):
-        raise ValueError(f"{name}: expected stroke types (stroke_id) for its {n} stroke ids {ids[:5].tolist()}…, "
-                         f"got {type_ids.size} ids {type_ids[:5].tolist()}…")
-    if np.shape(types.predicted) != (n,):
-        raise ValueError(f"{name}: expected predicted types of shape ({n},), got {np.shape(types.predicted)}")
+    offsets, positions, width = checked_strokes(sketch, types, fields=(("canvas_type", "n"), ("canvas_transform", "n44")))
     if sketch.canvas_type is None or sketch.canvas_transform is None:
         return offsets, positions, width, None, None
     canvas_type = np.asarray(sketch.canvas_type, dtype=np.int64)

@@ -1,6 +1,8 @@
 """Cycle discovery without Scribbles over the whole network (the paper's baseline, and the fallback)."""
 from __future__ import annotations
 
+from typing import Any
+
 import networkx as nx
 import numpy as np
 
@@ -32,8 +34,9 @@ def discover_cycles_global(
     1. Curves with an open end are pruned repeatedly; the rest is contracted into chains
        through degree-2 nodes. A chain that closes on itself (a ring, a window) is a face.
     2. The other faces are a **minimum-weight cycle basis** of the chain graph
-       (``networkx.minimum_cycle_basis``, weight = chain length), computed on the bipartite
-       graph of nodes and chains so that parallel chains stay distinct.
+       (``networkx.minimum_cycle_basis``, weight = chain length) on the simple graph that
+       keeps the shortest of parallel chains, plus, for each other parallel chain, the cycle
+       it closes with the shortest path between its ends (the least cycle through it).
     3. **Completion** (``complete``): a cycle basis of a closed solid misses one face (a cube
        has 6 faces and a basis of 5). Short simple cycles (at most ``max_chains`` chains,
        ``max_cycles`` enumerated), shortest first, are added while every chain they use is
@@ -81,14 +84,30 @@ def discover_cycles_global(
     faces: list[tuple[np.ndarray, np.ndarray]] = [
         (np.array(c.curves, np.int64), np.array(c.reversed, bool)) for c in chains if c.start == c.end
     ]
+    # A minimum cycle basis of the multigraph of chains: that of the simple graph keeping the
+    # shortest of parallel chains, plus, for every other parallel chain, the cycle it closes with
+    # the shortest path between its ends (the least cycle through it).
     graph = nx.Graph()
+    parallel: list[int] = []
     for k, chain in enumerate(chains):
-        if chain.start != chain.end:
-            graph.add_edge(("n", chain.start), ("c", k), weight=0.5 * chain_length[k])
-            graph.add_edge(("n", chain.end), ("c", k), weight=0.5 * chain_length[k])
-    basis = nx.minimum_cycle_basis(graph, weight="weight")
+        if chain.start == chain.end:
+            continue
+        a, b = chain.start, chain.end
+        if graph.has_edge(a, b):
+            j = graph[a][b]["chain"]
+            if chain_length[k] < chain_length[j]:
+                graph[a][b].update(chain=k, weight=float(chain_length[k]))
+                k = j
+            parallel.append(k)
+        else:
+            graph.add_edge(a, b, chain=k, weight=float(chain_length[k]))
+    basis_chains = [[graph[u][v]["chain"] for u, v in zip(cycle, cycle[1:] + cycle[:1])]
+                    for cycle in _ordered(graph, nx.minimum_cycle_basis(graph, weight="weight"))]
+    for k in parallel:
+        path = nx.shortest_path(graph, chains[k].start, chains[k].end, weight="weight")
+        basis_chains.append([k] + [graph[u][v]["chain"] for u, v in zip(path, path[1:])])
     # Deterministic order: shortest first, ties by the sorted chain ids.
-    basis_chains = sorted((sorted(v[1] for v in cycle if v[0] == "c") for cycle in basis),
+    basis_chains = sorted((sorted(ks) for ks in basis_chains),
                           key=lambda ks: (round(float(chain_length[ks].sum()), 12), ks))
     faces += [_walk(chains, ks) for ks in basis_chains]
     if complete:
@@ -118,6 +137,26 @@ def discover_cycles_global(
             centres.append(polygon.mean(axis=0))
             used[ks] += 1
     return _faces(faces, [float(length[c].sum()) for c, _ in faces])
+
+
+def _ordered(graph: nx.Graph, cycles: list[list[Any]]) -> list[list[Any]]:
+    """Each basis cycle's nodes in walking order (networkx returns them unordered).
+
+    The cycle is the least-weight simple cycle through exactly its nodes in the subgraph they
+    induce (unique unless that subgraph has a chord).
+    """
+    out = []
+    for cycle in cycles:
+        sub = graph.subgraph(cycle)
+        n = len(cycle)
+        walks = [c for c in nx.simple_cycles(sub, length_bound=n) if len(c) == n]
+
+        def weight(c: list[Any]) -> float:
+            return sum(graph[u][v]["weight"] for u, v in zip(c, c[1:] + c[:1]))
+
+        best = min(walks, key=lambda c: (round(weight(c), 12), sorted(c)))
+        out.append(best)
+    return out
 
 
 def _walk(chains: list[Chain], ks: list[int]) -> tuple[np.ndarray, np.ndarray]:

@@ -7,7 +7,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 from sklearn.metrics import adjusted_rand_score
 
-from nodes.network._matching import PolylineIndex, f1, match_within
+from nodes.network._matching import distance_to_polyline, f1, match_within
 from nodes.sketch.model import Sketch
 
 from .patches import Patches
@@ -165,18 +165,40 @@ def _boundary_points(patches: Patches, p: int, step: float) -> tuple[np.ndarray,
     return a[seg] + t[:, None] * (b[seg] - a[seg]), (length / n)[seg]
 
 
+def _dense(polyline: np.ndarray, step: float) -> np.ndarray:
+    """Points along a polyline at most *step* apart (its vertices included)."""
+    a, b = polyline[:-1], polyline[1:]
+    n = np.maximum(np.ceil(np.linalg.norm(b - a, axis=1) / step).astype(np.int64), 1)
+    t = np.concatenate([np.arange(k) / k for k in n]) if len(n) else np.zeros(0)
+    seg = np.repeat(np.arange(len(n)), n)
+    return np.vstack([a[seg] + t[:, None] * (b[seg] - a[seg]), polyline[-1:]])
+
+
 def _face_scores(patches: Patches, gt: Any, chosen: np.ndarray, tau: float, boundary_share: float) -> dict[str, Any]:
     n_faces = len(chosen)
     face_edges = [list(gt.face_cycles[f]) + [e for h in np.flatnonzero(gt.hole_face == f) for e in gt.hole_cycles[h]]
                   for f in chosen]
     share = np.zeros((patches.n_patches, n_faces))
     if patches.n_patches and n_faces:
+        parts = [_boundary_points(patches, p, tau / 2) for p in range(patches.n_patches)]
+        points = np.concatenate([q for q, _ in parts])
+        weight = np.concatenate([w for _, w in parts])
+        owner = np.repeat(np.arange(patches.n_patches), [len(w) for _, w in parts])
+        total = np.bincount(owner, weights=weight, minlength=patches.n_patches)
+        tree = cKDTree(points)
+        near: dict[int, np.ndarray] = {}  # GT edge -> boundary points within τ of it (exact)
+        for e in sorted({e for edges in face_edges for e in edges}):
+            line = np.asarray(gt.edges[e], np.float64)
+            probes = _dense(line, tau / 2)  # every point of the edge lies within τ/4 of a probe
+            candidates = np.unique(np.concatenate([np.asarray(c, np.int64) for c in
+                                                   tree.query_ball_point(probes, 1.25 * tau)] or [np.zeros(0, np.int64)]))
+            near[e] = candidates[distance_to_polyline(points[candidates], line) <= tau] if len(candidates) else candidates
         for f, edges in enumerate(face_edges):
-            index = PolylineIndex([gt.edges[e] for e in edges], tau / 2)
-            for p in range(patches.n_patches):
-                points, weight = _boundary_points(patches, p, tau / 2)
-                if weight.sum() > 0:
-                    share[p, f] = float(weight[index.nearest(points) <= tau].sum() / weight.sum())
+            mask = np.zeros(len(points), bool)
+            for e in edges:
+                mask[near[e]] = True
+            share[:, f] = np.bincount(owner[mask], weights=weight[mask], minlength=patches.n_patches) / np.where(
+                total > 0, total, 1.0)
     matched = match_within(1.0 - share, 1.0 - boundary_share)
     precision = len(matched) / patches.n_patches if patches.n_patches else 0.0
     recall = len(matched) / n_faces if n_faces else 0.0

@@ -390,7 +390,7 @@ def _types_with(sketch: Sketch, **changes) -> StrokeTypes:
     ("make", "match"),
     [
         (lambda s: (s, _types_with(s, stroke_id=np.array([0, 5]))),
-         r"sketch 'features-test': expected stroke types for its 2 stroke ids \[0, 1\]…, got 2 ids \[0, 5\]"),
+         r"sketch 'features-test': expected stroke types \(stroke_id\) for its 2 stroke ids \[0, 1\]…, got 2 ids \[0, 5\]"),
         (lambda s: (s, _types_with(s, stroke_id=np.array([0, 1, 2]))), "expected stroke types .* got 3 ids"),
         (lambda s: (s, _types_with(s, predicted=np.ones(3, np.int8))), r"expected predicted types of shape \(2,\)"),
         (lambda s: (dataclasses.replace(s, positions=s.positions[:, :2]), types_for(s)),

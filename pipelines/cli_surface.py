@@ -1,4 +1,4 @@
-"""``s2s surface report`` and ``s2s bench surface`` (stage (iv) seconds on P09_04 and the dataset)."""
+"""``s2s surface report | baselines`` and ``s2s bench surface`` (stage (iv) seconds on P09_04 and the dataset)."""
 from __future__ import annotations
 
 import argparse
@@ -107,6 +107,30 @@ def cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_baselines(args: argparse.Namespace) -> int:
+    """Our surface beside the point-cloud baselines: dataset means of Chamfer and F-score at 1 %."""
+    from .cli_classifier import _run_targets
+
+    store, record = _run_targets(args, ("surface_scores", "baseline_scores"), progress=not args.json)
+    ours = _artifact(store, record, "*", "surface_scores")
+    baselines = _artifact(store, record, "*", "baseline_scores")
+    rows = [("Scribble-guided (ours)", ours["chamfer"], ours["fscore_1pct"], ours["n_empty"]),
+            ("global cycles (ours, no Scribbles)", ours["chamfer_global"], ours["fscore_1pct_global"], ours["n_empty_global"])]
+    rows += [(name.replace("_", " "), b["chamfer"], b["fscore_1pct"], b["n_empty"])
+             for name, b in baselines.items() if name != "sketches"]
+    if args.json:
+        print(json.dumps({"rows": [dict(zip(("method", "chamfer", "fscore_1pct", "n_empty"), r)) for r in rows],
+                          "baselines": {k: v for k, v in baselines.items() if k != "sketches"}}, indent=2))
+        return 0
+    print(f"Surfaces against the GT mesh, dataset {args.dataset} ({ours['n_sketches']} sketches; chamfer as a fraction "
+          "of the GT diagonal, mean over sketches with a surface)")
+    print("| method | chamfer | fscore_1pct | sketches without a surface |")
+    print("| --- | --- | --- | --- |")
+    for name, chamfer, fscore, empty in rows:
+        print(f"| {name} | {_cell(chamfer, 4)} | {_cell(fscore)} | {empty} |")
+    return 0
+
+
 def add_surface_command(sub: Any, common: Callable[..., None]) -> None:
     parser = sub.add_parser("surface", help="the surfacing stages: scores against ground truth")
     ssub = parser.add_subparsers(dest="surface_command", required=True)
@@ -114,3 +138,7 @@ def add_surface_command(sub: Any, common: Callable[..., None]) -> None:
     common(p, pipeline=False)
     p.add_argument("--dataset", default=DEFAULT_NAME, help="dataset variant name (see `s2s dataset build`)")
     p.set_defaults(func=cmd_report)
+    p = ssub.add_parser("baselines", help="our surfaces beside the point-cloud baselines (Poisson, ball pivoting, alpha)")
+    common(p, pipeline=False)
+    p.add_argument("--dataset", default=DEFAULT_NAME, help="dataset variant name (see `s2s dataset build`)")
+    p.set_defaults(func=cmd_baselines)

@@ -3,12 +3,19 @@ each sketch's stroke features -> the relevance table, the ablation study and the
 type classifier -> every sketch's stroke types (cross-fitted) and their scores; the Shape strokes
 -> clusters -> edge curves -> the curve network, scored against the ground truth; the Scribble
 strokes -> clusters -> the faces' cycles in the network -> triangulated patches, scored against the
-ground truth beside the global-cycle baseline and the flat (canvas-unaware) variant."""
+ground truth beside the global-cycle baseline and the flat (canvas-unaware) variant; all strokes'
+points -> screened Poisson, ball pivoting and alpha-shape surfaces, scored the same way."""
 from __future__ import annotations
 
 import tomllib
 from pathlib import Path
 
+from nodes.baselines.alpha_shape_surface import alpha_shape_surface
+from nodes.baselines.ball_pivoting_surface import ball_pivoting_surface
+from nodes.baselines.baseline_scores import baseline_scores
+from nodes.baselines.evaluate_baseline import evaluate_baseline
+from nodes.baselines.poisson_surface import poisson_surface
+from nodes.baselines.stroke_point_cloud import stroke_point_cloud
 from nodes.classify.ablation_study import ablation_study
 from nodes.classify.classification_scores import classification_scores
 from nodes.classify.classify_strokes import classify_strokes
@@ -110,6 +117,18 @@ def dataset_pipeline() -> Pipeline:
                  outputs="flat_surface_evaluation", name="evaluate_flat_surface"),
             node(surface_scores, inputs=["surface_evaluation", "global_surface_evaluation", "flat_surface_evaluation"],
                  outputs="surface_scores", fan_in=True),
+            # point-cloud baselines (open3d) from all strokes' points, scored like ours
+            node(stroke_point_cloud, inputs="sketch", outputs="point_cloud"),
+            node(poisson_surface, inputs="point_cloud", outputs="poisson"),
+            node(ball_pivoting_surface, inputs="point_cloud", outputs="ball_pivoting"),
+            node(alpha_shape_surface, inputs="point_cloud", outputs="alpha_shape"),
+            node(evaluate_baseline, inputs=["poisson", "sketch"], outputs="poisson_evaluation", name="evaluate_poisson"),
+            node(evaluate_baseline, inputs=["ball_pivoting", "sketch"], outputs="ball_pivoting_evaluation",
+                 name="evaluate_ball_pivoting"),
+            node(evaluate_baseline, inputs=["alpha_shape", "sketch"], outputs="alpha_shape_evaluation",
+                 name="evaluate_alpha_shape"),
+            node(baseline_scores, inputs=["poisson_evaluation", "ball_pivoting_evaluation", "alpha_shape_evaluation"],
+                 outputs="baseline_scores", fan_in=True),
         ],
         sources=["spec"],
     )

@@ -1,6 +1,7 @@
 """Cycle discovery without Scribbles over the whole network (the paper's baseline, and the fallback)."""
 from __future__ import annotations
 
+import itertools
 from typing import Any
 
 import networkx as nx
@@ -105,7 +106,7 @@ def discover_cycles_global(
                     for cycle in _ordered(graph, nx.minimum_cycle_basis(graph, weight="weight"))]
     for k in parallel:
         path = nx.shortest_path(graph, chains[k].start, chains[k].end, weight="weight")
-        basis_chains.append([k] + [graph[u][v]["chain"] for u, v in zip(path, path[1:])])
+        basis_chains.append([k] + [graph[u][v]["chain"] for u, v in itertools.pairwise(path)])
     # Deterministic order: shortest first, ties by the sorted chain ids.
     basis_chains = sorted((sorted(ks) for ks in basis_chains),
                           key=lambda ks: (round(float(chain_length[ks].sum()), 12), ks))

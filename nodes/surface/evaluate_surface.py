@@ -10,6 +10,7 @@ from sklearn.metrics import adjusted_rand_score
 from nodes.network._matching import distance_to_polyline, f1, match_within
 from nodes.sketch.model import Sketch
 
+from ._surface_distance import check_distance_parameters, scored_faces, surface_distance_scores
 from .patches import Patches
 from .scribble_clusters import ScribbleClusters
 
@@ -106,23 +107,18 @@ def evaluate_surface(
         raise ValueError(f"expected tau_scale > 0, got {tau_scale}")
     if not (0 < boundary_share <= 1):
         raise ValueError(f"expected boundary_share in (0, 1], got {boundary_share}")
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 10:
-        raise ValueError(f"expected an integer samples >= 10, got {samples!r}")
-    if not (0 < fscore_fraction < 1):
-        raise ValueError(f"expected fscore_fraction in (0, 1), got {fscore_fraction}")
+    check_distance_parameters(samples, fscore_fraction, distance)
     if faces not in ("marked", "all"):
         raise ValueError(f"expected faces in ('marked', 'all'), got {faces!r}")
-    if distance not in ("mesh", "points"):
-        raise ValueError(f"expected distance in ('mesh', 'points'), got {distance!r}")
     tau = tau_scale * float(np.median(sketch.ink_width))
     stroke_face = np.asarray(gt.stroke_face, np.int64)
     n_all = len(gt.face_cycles)
-    marked = np.unique(stroke_face[stroke_face >= 0])
-    chosen = marked if faces == "marked" and len(marked) else np.arange(n_all)
+    chosen = scored_faces(gt, faces)
     out: dict[str, Any] = {"tau": tau, "n_faces_all": n_all, **_kind(gt, chosen)}
     out.update(_scribble_scores(scribbles, stroke_face))
     out.update(_face_scores(patches, gt, chosen, tau, boundary_share))
-    out.update(_surface_scores(patches, gt, chosen, samples, fscore_fraction, seed, distance))
+    out.update(surface_distance_scores(patches.vertices, patches.triangles, gt, chosen, samples=samples,
+                                       fraction=fscore_fraction, seed=seed, distance=distance))
     out["n_patches"] = patches.n_patches
     return out
 
@@ -217,43 +213,3 @@ def _face_scores(patches: Patches, gt: Any, chosen: np.ndarray, tau: float, boun
             covered += int(np.mean(distance <= tau) >= 0.5)
     return {"face_precision": precision, "face_recall": recall, "face_f1": f1(precision, recall),
             "n_faces": n_faces, "holes_covered": covered, "n_holes": int(np.isin(gt.hole_face, chosen).sum())}
-
-
-def _surface_scores(patches: Patches, gt: Any, chosen: np.ndarray, samples: int, fraction: float,
-                    seed: int, distance: str) -> dict[str, Any]:
-    gt_vertices = np.asarray(gt.mesh_vertices, np.float64)
-    gt_triangles = np.asarray(gt.mesh_triangles, np.int64)[np.isin(gt.mesh_face, chosen)]
-    diagonal = float(np.linalg.norm(gt_vertices.max(axis=0) - gt_vertices.min(axis=0))) if len(gt_vertices) else 0.0
-    empty = {"chamfer": None, "fscore_1pct": 0.0, "surface_precision": 0.0, "surface_recall": 0.0,
-             "diagonal": diagonal}
-    if not len(patches.triangles) or not len(gt_triangles) or diagonal <= 0:
-        return empty
-    ours = _sample(patches.vertices, patches.triangles, samples, seed)
-    theirs = _sample(gt_vertices, gt_triangles, samples, seed + 1)  # independent of ours
-    if distance == "points":
-        to_gt, _ = cKDTree(theirs).query(ours)
-        to_ours, _ = cKDTree(ours).query(theirs)
-    else:
-        to_gt = _to_mesh(ours, gt_vertices, gt_triangles)
-        to_ours = _to_mesh(theirs, patches.vertices, patches.triangles)
-    d = fraction * diagonal
-    precision, recall = float(np.mean(to_gt <= d)), float(np.mean(to_ours <= d))
-    return {"chamfer": float(0.5 * (to_gt.mean() + to_ours.mean()) / diagonal), "fscore_1pct": f1(precision, recall),
-            "surface_precision": precision, "surface_recall": recall, "diagonal": diagonal}
-
-
-def _to_mesh(points: np.ndarray, vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """(n,) exact distance from each point to the triangle mesh (open3d, float32 inside)."""
-    import open3d as o3d
-
-    scene = o3d.t.geometry.RaycastingScene()
-    scene.add_triangles(o3d.core.Tensor(np.asarray(vertices, np.float32)), o3d.core.Tensor(np.asarray(triangles, np.uint32)))
-    return scene.compute_distance(o3d.core.Tensor(np.asarray(points, np.float32))).numpy().astype(np.float64)
-
-
-def _sample(vertices: np.ndarray, triangles: np.ndarray, n: int, seed: int) -> np.ndarray:
-    import open3d as o3d
-
-    mesh = o3d.geometry.TriangleMesh(o3d.utility.Vector3dVector(vertices), o3d.utility.Vector3iVector(triangles.astype(np.int32)))
-    o3d.utility.random.seed(seed)
-    return np.asarray(mesh.sample_points_uniformly(number_of_points=n).points, np.float64)

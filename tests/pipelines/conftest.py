@@ -19,11 +19,19 @@ SMALL_GRID_SETS = [f"--set={n}.{p}={','.join(map(str, v))}" for n, ps in SMALL_G
 CASSIE = Path(__file__).resolve().parents[2].parent / "shared" / "datasets" / "cassie-sample"
 
 
+#: Outputs left out of the session build: the point-cloud baselines (minutes of open3d on 47
+#: sketches); `test_baselines.py` runs them on two sketches.
+BASELINE_OUTPUTS = ("point_cloud", "poisson", "ball_pivoting", "alpha_shape", "poisson_evaluation",
+                    "ball_pivoting_evaluation", "alpha_shape_evaluation", "baseline_scores")
+
+
 @pytest.fixture(scope="session")
 def built(tmp_path_factory):
-    """All 47 sketches and every dataset-level artifact (small grids), in one store."""
+    """All 47 sketches and every dataset-level artifact but the baselines (small grids), in one store."""
     store = Store(str(tmp_path_factory.mktemp("dataset") / "store"))
-    record = run(dataset_job(), store, SMALL_GRIDS, scheduler=Scheduler("processes", workers=2), progress=False)
+    job = dataset_job()
+    targets = [o for n in job.pipeline.nodes.values() for o in n.outputs if o not in BASELINE_OUTPUTS]
+    record = run(job, store, SMALL_GRIDS, scheduler=Scheduler("processes", workers=2), progress=False, targets=targets)
     return store, record
 
 

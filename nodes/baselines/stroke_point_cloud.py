@@ -47,7 +47,7 @@ class StrokePointCloud:
         return len(self.points)
 
 
-def stroke_point_cloud(sketch: Sketch, *, spacing: float = 0.5) -> StrokePointCloud:
+def stroke_point_cloud(sketch: Sketch, *, spacing: float = 0.5, max_points: int = 50000) -> StrokePointCloud:
     """Resample every stroke evenly along its polyline into one point cloud.
 
     A stroke of polyline length L and inkWidth w gets ``ceil(L / (spacing · w)) + 1`` points
@@ -67,6 +67,11 @@ def stroke_point_cloud(sketch: Sketch, *, spacing: float = 0.5) -> StrokePointCl
         Largest arc-length step between consecutive points, × the stroke's inkWidth, > 0.
         Our choice: 0.5 (the resampling step of the Shape strokes, 1 cm at 2 cm ink): denser
         than a stroke's width, so a single stroke is a continuous line of points.
+    max_points : int
+        A larger cloud is thinned to this many points, evenly by index (every k-th point,
+        so each stroke keeps its share), >= 4. Our choice: open3d's alpha shape (a Delaunay
+        tetrahedralisation) ran for more than 15 minutes on the 256,000-point cloud of the densest
+        simulated sketch (P09_02, 160 Scribbles); 50,000 points keep 1–3 cm spacing on it.
 
     Returns
     -------
@@ -83,6 +88,8 @@ def stroke_point_cloud(sketch: Sketch, *, spacing: float = 0.5) -> StrokePointCl
     if isinstance(spacing, bool) or not isinstance(spacing, (int, float, np.integer, np.floating)) \
             or not (np.isfinite(spacing) and spacing > 0):
         raise ValueError(f"expected a finite spacing > 0 (× inkWidth), got {spacing!r}")
+    if isinstance(max_points, bool) or not isinstance(max_points, (int, np.integer)) or max_points < 4:
+        raise ValueError(f"expected an integer max_points >= 4, got {max_points!r}")
     offsets, positions, width, normals = _checked(sketch)
     points, interpolated = [], []
     for i in range(len(offsets) - 1):
@@ -95,7 +102,12 @@ def stroke_point_cloud(sketch: Sketch, *, spacing: float = 0.5) -> StrokePointCl
         interpolated.append(q)
     if not points:
         return StrokePointCloud(np.zeros((0, 3)), None if normals is None else np.zeros((0, 3)))
-    return StrokePointCloud(np.concatenate(points), None if normals is None else np.concatenate(interpolated))
+    cloud = np.concatenate(points)
+    normal = None if normals is None else np.concatenate(interpolated)
+    if len(cloud) > max_points:
+        keep = np.linspace(0, len(cloud) - 1, max_points).round().astype(np.int64)
+        cloud, normal = cloud[keep], None if normal is None else normal[keep]
+    return StrokePointCloud(cloud, normal)
 
 
 def _checked(sketch: Sketch) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:

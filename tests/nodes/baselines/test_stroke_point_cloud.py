@@ -110,3 +110,18 @@ def test_invalid_sketch(change, match):
 def test_invalid_cloud(points, normals, match):
     with pytest.raises(ValueError, match=match):
         StrokePointCloud(points, normals)
+
+
+def test_a_large_cloud_is_thinned_evenly_to_max_points():
+    sketch = make_sketch([line([0, 0, 0], [1, 0, 0], 7), line([0, 1, 0], [1, 1, 0], 7)], widths=[0.02, 0.02])
+    full = stroke_point_cloud(sketch)
+    thin = stroke_point_cloud(sketch, max_points=50)
+    assert full.n_points == 202 and thin.n_points == 50 and thin.normals.shape == (50, 3)
+    assert np.sum(thin.points[:, 1] == 0.0) == 25  # each stroke keeps its share
+    np.testing.assert_array_equal(thin.points[[0, -1]], full.points[[0, -1]])
+
+
+@pytest.mark.parametrize("max_points", [3, 2.5, True])
+def test_invalid_max_points(max_points):
+    with pytest.raises(ValueError, match="integer max_points >= 4"):
+        stroke_point_cloud(make_sketch([line([0, 0, 0], [1, 0, 0], 2)]), max_points=max_points)

@@ -7,7 +7,8 @@ setup:
 demo: setup
 	.venv/bin/s2s demo
 
-test: setup
+test:  # setup, plus headless Chromium for the viewer's browser test
+	@bash scripts/setup.sh --browser
 	.venv/bin/python -m pytest -q
 
 bench: setup

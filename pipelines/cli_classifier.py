@@ -15,17 +15,29 @@ from s2s_graph.errors import InputError, S2SError
 from s2s_graph.executor import run
 from s2s_graph.store import Store
 
-from .cli_dataset import DEFAULT_NAME, _artifact, _overrides, _scheduler, _store, _variant, dataset_job
+from .cli_dataset import (
+    DEFAULT_NAME,
+    _artifact,
+    _overrides,
+    _scheduler,
+    _store,
+    _variant,
+    dataset_job,
+)
 
 REPORT_TARGETS = ("relevance", "ablation")
 
 
-def _run_targets(args: argparse.Namespace, targets: tuple[str, ...], *, progress: bool) -> tuple[Store, dict]:
+def _run_targets(args: argparse.Namespace, targets: tuple[str, ...], *, progress: bool,
+                 overrides: dict[str, dict[str, Any]] | None = None) -> tuple[Store, dict]:
+    """Run the dataset variant ``args.dataset`` up to *targets* with the ``--set`` / ``--params``
+    overrides (or *overrides*, already parsed, instead); raise on any failed execution."""
     from s2s_graph.params import overrides_from
 
     store = _store(args)
+    user = overrides_from(args.sets, args.params) if overrides is None else overrides
     overrides = _overrides(_variant(store, args.dataset))
-    for node_name, params in overrides_from(args.sets, args.params).items():
+    for node_name, params in user.items():
         overrides.setdefault(node_name, {}).update(params)
     record = run(dataset_job(), store, overrides, scheduler=_scheduler(args), progress=progress,
                  bar=False if args.quiet else None, targets=targets)

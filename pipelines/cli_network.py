@@ -10,14 +10,13 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from s2s_graph.errors import InputError
+from s2s_graph.errors import S2SError
 from s2s_graph.executor import run
 from s2s_graph.store import Store
 
+from .cassie import CASSIE_DEFAULT
 from .cli_dataset import DEFAULT_NAME, _artifact, _overrides, _scheduler, dataset_job
-
-#: The CASSIE sample beside the repository (``../shared/datasets/cassie-sample``).
-CASSIE_DEFAULT = Path(__file__).resolve().parents[2] / "shared" / "datasets" / "cassie-sample"
+from .runtimes import compute_seconds
 
 STAGES = ("preprocess_shape_strokes", "cluster_shape_strokes", "consolidate_clusters", "recover_topology")
 
@@ -93,55 +92,45 @@ def cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
-def cassie_networks(directory: Path, *, radius: float = 0.02) -> list[dict[str, Any]]:
-    """Every CASSIE sketch in *directory* through the network stages, all strokes Shape.
+def cassie_networks(store: Store, classifier: str, *, directory: Path = CASSIE_DEFAULT, radius: float = 0.02,
+                    scheduler: Any = None, progress: bool = False) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Run the (cached) ``cassie`` job: every sketch of *directory* with *classifier* (a content hash).
 
-    Sketches with a ``sketch_graph/<stem>.json`` are compared with its nodes
-    (:func:`~nodes.network.graph_junction_recall.graph_junction_recall`, within *radius*).
+    Returns the ``cassie_scores`` artifact (rows with counts, Shape strokes by our classifier and,
+    where a ``sketch_graph`` exists, junction recall within *radius*) and the run record.
     """
-    import numpy as np
+    from .cassie import cassie_job
 
-    from nodes.classify.stroke_types import StrokeTypes
-    from nodes.network.cluster_shape_strokes import cluster_shape_strokes
-    from nodes.network.consolidate_clusters import consolidate_clusters
-    from nodes.network.curve_network import JUNCTION
-    from nodes.network.graph_junction_recall import graph_junction_recall
-    from nodes.network.preprocess_shape_strokes import preprocess_shape_strokes
-    from nodes.network.recover_topology import recover_topology
-    from nodes.sketch.import_sketch import import_sketch
+    overrides = {"items": {"directory": str(directory), "classifier": classifier},
+                 "evaluate_cassie": {"radius": radius}}
+    record = run(cassie_job(), store, overrides, scheduler=scheduler, progress=progress)
+    failed = [e for e in record["executions"] if e["status"] == "failed"]
+    if failed:
+        raise S2SError(f"CASSIE: {len(failed)} executions failed, first {failed[0]['item']}/{failed[0]['node']}: "
+                       f"{failed[0]['error']}")
+    return _artifact(store, record, "*", "cassie_scores"), record
 
-    files = sorted((directory / "sketch_history").glob("*.json"))
-    if not files:
-        raise InputError(f"expected CASSIE sketches in {directory / 'sketch_history'}, got none")
-    rows = []
-    for path in files:
-        sketch = import_sketch(path.read_bytes(), path.name)
-        n = sketch.n_strokes
-        types = StrokeTypes(stroke_id=np.asarray(sketch.stroke_id).copy(), predicted=np.ones(n, np.int8),
-                            p_shape=np.ones(n), fallback=np.zeros(n, bool), model="all strokes Shape",
-                            features=(), fallback_features=(), reason="CASSIE: every stroke is a curve",
-                            training_hash="")
-        started = time.perf_counter()
-        strokes = preprocess_shape_strokes(sketch, types)
-        clusters = cluster_shape_strokes(strokes)
-        network = recover_topology(consolidate_clusters(strokes, clusters))
-        row: dict[str, Any] = {
-            "sketch": path.stem, "strokes": n, "pieces": strokes.n_strokes, "clusters": clusters.n_clusters,
-            "curves": network.n_curves, "nodes": len(network.node_kind),
-            "junctions": int(np.sum(network.node_kind == JUNCTION)), "seconds": round(time.perf_counter() - started, 3),
-        }
-        graph_file = directory / "sketch_graph" / f"{path.stem}.json"
-        if graph_file.exists():
-            graph = json.loads(graph_file.read_text())
-            positions = np.array([node["position"] for node in graph["nodes"]], np.float64).reshape(-1, 3)
-            degree = np.array([len(node["neighbor_edges"]) for node in graph["nodes"]], np.int64)
-            row.update(graph_junction_recall(network, positions, degree, radius=radius))
-        rows.append(row)
-    return rows
+
+def dataset_classifier(args: argparse.Namespace, *, progress: bool = False,
+                       overrides: dict[str, dict[str, Any]] | None = None) -> tuple[Store, str]:
+    """The store and the content hash of the dataset variant's final classifier (trained if missing).
+
+    *overrides* (parsed) replace ``args.sets`` / ``args.params`` for the dataset job.
+    """
+    from .cli_classifier import _run_targets
+
+    store, record = _run_targets(args, ("classifier",), progress=progress, overrides=overrides)
+    return store, next(e["outputs"]["classifier"] for e in record["executions"] if "classifier" in e["outputs"])
 
 
 def cmd_cassie(args: argparse.Namespace) -> int:
-    rows = cassie_networks(Path(args.directory), radius=args.radius)
+    store, classifier = dataset_classifier(args)
+    scores, record = cassie_networks(store, classifier, directory=Path(args.directory), radius=args.radius,
+                                     scheduler=_scheduler(args))
+    rows = scores["sketches"]
+    seconds = compute_seconds(store, record)
+    for r in rows:
+        r["seconds"] = round(sum(s for (item, _), s in seconds.items() if item == r["sketch"]), 3)
     if args.json:
         print(json.dumps(rows, indent=2))
         return 0
@@ -165,7 +154,8 @@ def add_network_command(sub: Any, common: Callable[..., None]) -> None:
     p.add_argument("--dataset", default=DEFAULT_NAME, help="dataset variant name (see `s2s dataset build`)")
     p.set_defaults(func=cmd_report)
     p = nsub.add_parser("cassie", help="networks of the CASSIE sample (all strokes Shape) against its sketch_graph")
+    common(p, pipeline=False)
+    p.add_argument("--dataset", default=DEFAULT_NAME, help="dataset variant whose classifier types the strokes")
     p.add_argument("--directory", default=str(CASSIE_DEFAULT), help="the cassie-sample folder")
     p.add_argument("--radius", type=float, default=0.02, help="matching distance, metres (default 0.02)")
-    p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_cassie)

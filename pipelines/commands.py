@@ -1,4 +1,4 @@
-"""The domain subcommands of ``s2s`` (sketch import, the dataset, the classifier, the network, the surface), registered into the CLI."""
+"""The domain subcommands of ``s2s`` (sketch import, the dataset, the classifier, the network, the surface, the evaluation report, reconstruct / view / report / demo), registered into the CLI."""
 from __future__ import annotations
 
 import argparse
@@ -26,3 +26,10 @@ def register(sub: Any, benches: dict[str, Callable[[argparse.Namespace], dict[st
 
     add_surface_command(sub, common)
     benches["surface"] = bench_surface
+    from .cli_evaluate import add_evaluate_command, bench_evaluate
+
+    add_evaluate_command(sub, common)
+    benches["evaluate"] = bench_evaluate
+    from .cli_reconstruct import add_reconstruct_commands
+
+    add_reconstruct_commands(sub, common)  # reconstruct, view, report and demo

@@ -4,7 +4,8 @@ type classifier -> every sketch's stroke types (cross-fitted) and their scores; 
 -> clusters -> edge curves -> the curve network, scored against the ground truth; the Scribble
 strokes -> clusters -> the faces' cycles in the network -> triangulated patches, scored against the
 ground truth beside the global-cycle baseline and the flat (canvas-unaware) variant; all strokes'
-points -> screened Poisson, ball pivoting and alpha-shape surfaces, scored the same way."""
+points -> screened Poisson, ball pivoting and alpha-shape surfaces, scored the same way; all the
+scores -> the evaluation report's tables."""
 from __future__ import annotations
 
 import tomllib
@@ -24,6 +25,7 @@ from nodes.classify.train_classifier import train_classifier
 from nodes.classify.training_set import training_set
 from nodes.dataset.dataset_table import dataset_table
 from nodes.dataset.sketch_counts import sketch_counts
+from nodes.evaluation.evaluation_tables import evaluation_tables
 from nodes.features.stroke_features import stroke_features
 from nodes.network.cluster_shape_strokes import cluster_shape_strokes
 from nodes.network.consolidate_clusters import consolidate_clusters
@@ -129,6 +131,11 @@ def dataset_pipeline() -> Pipeline:
                  name="evaluate_alpha_shape"),
             node(baseline_scores, inputs=["poisson_evaluation", "ball_pivoting_evaluation", "alpha_shape_evaluation"],
                  outputs="baseline_scores", fan_in=True),
+            # the evaluation report's tables: every stage's scores per sketch, by mode and archetype
+            node(evaluation_tables, inputs=["counts", "classification_scores", "network_evaluation", "surface_evaluation",
+                                            "global_surface_evaluation", "poisson_evaluation",
+                                            "ball_pivoting_evaluation", "alpha_shape_evaluation"],
+                 outputs="evaluation", fan_in=True),
         ],
         sources=["spec"],
     )

@@ -11,6 +11,9 @@ from s2s_graph.pipeline import Job
 #: the toy job need not import the geometry stack).
 JOBS: dict[str, str] = {
     "dataset": "pipelines.dataset:dataset_job",
+    "cassie": "pipelines.cassie:cassie_job",
+    "reconstruct": "pipelines.reconstruct:reconstruct_job",
+    "reconstruct-dataset": "pipelines.reconstruct:reconstruct_dataset_job",
     "toy": "pipelines.toy:toy_job",
     "engine-bench": "pipelines.engine_bench:engine_bench_job",
 }

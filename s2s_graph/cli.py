@@ -104,15 +104,19 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from .sweep import sweep
+    from .sweep import plot_sweep, select_metrics, sweep
 
     job = _job(args.pipeline)
     rows = sweep(job, _store(args), args.sets, overrides_from((), args.params), scheduler=_scheduler(args),
-                 progress=not args.json)
+                 progress=not args.json, targets=tuple(args.targets))
+    metric_names = select_metrics(rows, args.metrics)
+    if args.plot:
+        with open(args.plot, "wb") as fh:
+            fh.write(plot_sweep(rows, metric_names))
+        print(f"s2s: wrote {args.plot}", file=sys.stderr)
     if args.json:
-        print(json.dumps(rows, indent=2))
+        print(json.dumps([{**r, "metrics": {m: r["metrics"].get(m) for m in metric_names}} for r in rows], indent=2))
     else:
-        metric_names = sorted({k for r in rows for k in r["metrics"]})
         header = ["point", "computed", "cached", "cutoff", "failed", "wall_s", *metric_names]
         table = [[", ".join(f"{k}={v}" for k, v in r["point"].items()), *(str(r[c]) for c in header[1:6]),
                   *(_fmt(r["metrics"].get(m)) for m in metric_names)] for r in rows]
@@ -218,15 +222,18 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     for name, func, helptext in (
         ("run", cmd_run, "run a pipeline (cached)"),
-        ("demo", cmd_run, "run the whole default job on the embedded default data"),
         ("plan", cmd_plan, "show what a run would compute and why, computing nothing"),
         ("sweep", cmd_sweep, "run once per value of swept parameters (--set N.P=v1,v2)"),
     ):
         p = sub.add_parser(name, help=helptext)
         _common(p, pipeline=name != "demo")
-        if name == "run":
+        if name in ("run", "sweep"):
             p.add_argument("--target", dest="targets", action="append", default=[], metavar="NAME",
                            help="run only what this output or node needs (repeatable)")
+        if name == "sweep":
+            p.add_argument("--metric", dest="metrics", action="append", default=[], metavar="NAME",
+                           help="show only this metric (repeatable; default: all the job's metrics)")
+            p.add_argument("--plot", metavar="FILE.png", help="plot the metrics against the swept values")
         p.set_defaults(func=func, pipeline=None)
     p = sub.add_parser("gc", help="remove artifacts unreachable from the last K runs")
     _common(p, pipeline=False)

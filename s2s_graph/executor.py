@@ -17,7 +17,6 @@ from dataclasses import dataclass
 from typing import Any
 
 from .errors import InputError, S2SError
-from .hashing import digest
 from .graph import (
     SOURCE_ERROR,
     TASK_PREFIX,
@@ -29,8 +28,9 @@ from .graph import (
     lookup,
     resolve_cached,
 )
+from .hashing import digest
 from .params import resolve
-from .pipeline import File, Job, SourceValue
+from .pipeline import File, Job, SourceValue, Stored
 from .progress import Progress
 from .records import execution_entry, new_run_id, summarize
 from .store import Store, open_store
@@ -39,7 +39,9 @@ SCHEDULERS = ("sync", "threads", "processes")
 
 
 # ---------------------------------------------------------------------------- worker side
-def _load_source(value: SourceValue, expected: str, item: str, name: str) -> Any:
+def _load_source(value: SourceValue, expected: str, item: str, name: str, store: Store) -> Any:
+    if isinstance(value, Stored):
+        return store.load(value.content)
     if isinstance(value, File):
         data = value.read()
         if digest(data) != expected:
@@ -51,9 +53,9 @@ def _load_source(value: SourceValue, expected: str, item: str, name: str) -> Any
 def _load_input(b: Binding, hashes: Mapping[str, Any], store: Store) -> Any:
     if b.scope == "source":
         item, value, h = b.sources[0]
-        return _load_source(value, h, item, b.name)
+        return _load_source(value, h, item, b.name, store)
     if b.scope == "fan_in" and b.sources:
-        return {item: _load_source(value, h, item, b.name) for item, value, h in b.sources}
+        return {item: _load_source(value, h, item, b.name, store) for item, value, h in b.sources}
     if b.scope == "fan_in":
         return {item: store.load(h) for item, h in hashes[b.name].items()}
     return store.load(hashes[b.name])

@@ -7,6 +7,7 @@ recomputed node whose output is byte-identical leaves every downstream key uncha
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import inspect
 import json
@@ -73,6 +74,7 @@ def _code_names(code: types.CodeType) -> Iterable[str]:
             yield from _code_names(const)
 
 
+@functools.cache  # one process reads each source once (nodes share helpers)
 def _source_of(obj: Any) -> str:
     try:
         return inspect.getsource(obj)

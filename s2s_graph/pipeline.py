@@ -52,7 +52,21 @@ class File:
         return self.read()
 
 
-SourceValue = Value | File
+@dataclass(frozen=True)
+class Stored:
+    """An artifact already in the run's store (another job's output), named by its content hash.
+
+    Lets one job read another's result (the CASSIE job reads the dataset's classifier) with
+    the artifact's own hash in the cache keys, so a retrained model recomputes what used it.
+    """
+
+    content: str
+
+    def content_hash(self) -> str:
+        return self.content
+
+
+SourceValue = Value | File | Stored
 Items = Mapping[str, Mapping[str, SourceValue]]
 
 
@@ -167,7 +181,7 @@ class Job:
     """A runnable pipeline: the DAG plus the function that lists its items.
 
     ``items`` takes only keyword-only parameters (set as ``--set items.NAME=…``) and returns
-    ``{item_id: {source_name: Value | File}}``.
+    ``{item_id: {source_name: Value | File | Stored}}``.
     """
 
     name: str

@@ -7,10 +7,10 @@ scalar entries.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
-from .errors import ParameterError
+from .errors import ParameterError, close_matches
 from .executor import Scheduler, run
 from .params import parse_set
 from .pipeline import Job
@@ -75,14 +75,16 @@ def sweep(
     *,
     scheduler: Scheduler | None = None,
     progress: bool = True,
+    targets: Sequence[str] = (),
 ) -> list[dict[str, Any]]:
-    """Run every grid point; return one row per point (values, counts, metrics, run id)."""
+    """Run every grid point (only what *targets* need, when given); one row per point (values, counts, metrics, run id)."""
     rows = []
     for point in grid(swept):
         overrides = {n: dict(v) for n, v in (base or {}).items()}
         for n, values in point.items():
             overrides.setdefault(n, {}).update(values)
-        record = run(job, store, overrides, scheduler=scheduler, progress=progress, extra={"sweep_point": point})
+        record = run(job, store, overrides, scheduler=scheduler, progress=progress, extra={"sweep_point": point},
+                     targets=targets)
         summary = record["summary"]
         rows.append(
             {
@@ -93,3 +95,49 @@ def sweep(
             }
         )
     return rows
+
+
+def select_metrics(rows: list[dict[str, Any]], names: Sequence[str]) -> list[str]:
+    """The metric columns to show: *names* (each an exact column or the end of one after a dot), or all.
+
+    Raises
+    ------
+    ParameterError
+        A name matching no column (with close matches).
+    """
+    columns = sorted({k for r in rows for k in r["metrics"]})
+    if not names:
+        return columns
+    chosen = []
+    for name in names:
+        found = [c for c in columns if c == name or c.endswith("." + name)]
+        if not found:
+            raise ParameterError(f"expected --metric among the job's metrics, got '{name}'{close_matches(name, columns)}")
+        chosen += [c for c in found if c not in chosen]
+    return chosen
+
+
+def plot_sweep(rows: list[dict[str, Any]], metrics: Sequence[str], *, dpi: int = 100) -> bytes:
+    """A PNG of each metric against the sweep points (one panel per metric; x: the point labels)."""
+    import io
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    labels = [", ".join(f"{k}={v}" for k, v in r["point"].items()) for r in rows]
+    # one panel per metric: metrics of different scales (a count, a fraction) stay readable
+    fig, axes = plt.subplots(max(len(metrics), 1), 1, sharex=True, squeeze=False,
+                             figsize=(max(5.0, 1.1 * len(rows)), 1.0 + 1.8 * max(len(metrics), 1)))
+    for ax, m in zip(axes[:, 0], metrics):
+        values = [r["metrics"].get(m) for r in rows]
+        ax.plot(range(len(rows)), [v if isinstance(v, (int, float)) else float("nan") for v in values], "o-")
+        ax.set_ylabel(m, fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xticks(range(len(rows)), labels, rotation=20, ha="right", fontsize=8)
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
+    plt.close(fig)
+    return buf.getvalue()

@@ -1,11 +1,27 @@
 #!/usr/bin/env bash
 # Create .venv/ with the pinned dependencies and the project; install the system library
 # open3d needs (libusb-1.0-0) when running as root, else say the exact command to run.
+# --browser (make test): also headless Chromium and its driver (Debian chromium, chromium-driver)
+# for the viewer's browser test; without root and without them, say the command and go on
+# (that test then skips, naming it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+browser=0
+for arg in "$@"; do
+  case $arg in
+    --browser) browser=1 ;;
+    *) echo "setup: unknown option $arg (expected --browser)" >&2; exit 2 ;;
+  esac
+done
+
 need_apt=()
 if ! ldconfig -p 2>/dev/null | grep -q 'libusb-1.0.so.0'; then need_apt+=(libusb-1.0-0); fi
+need_browser=()
+if [ "$browser" = 1 ]; then
+  command -v chromium >/dev/null 2>&1 || need_browser+=(chromium)
+  command -v chromedriver >/dev/null 2>&1 || need_browser+=(chromium-driver)
+fi
 
 py=""
 for candidate in "${PYTHON:-}" python3.11 python3.12 python3.13 python3; do
@@ -23,14 +39,18 @@ if [ ! -x .venv/bin/python ] && ! "$py" -c 'import ensurepip, venv' 2>/dev/null;
   need_apt+=("python3-venv")
 fi
 
-if [ ${#need_apt[@]} -gt 0 ]; then
+all_apt=("${need_apt[@]}" "${need_browser[@]}")
+if [ ${#all_apt[@]} -gt 0 ]; then
   if [ "$(id -u)" = 0 ]; then
-    echo "setup: apt-get install ${need_apt[*]}" >&2
+    echo "setup: apt-get install --no-install-recommends ${all_apt[*]}" >&2
     apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${need_apt[@]}" >/dev/null
-  else
-    echo "setup: missing system packages. Run: sudo apt-get install -y ${need_apt[*]}" >&2
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${all_apt[@]}" >/dev/null
+  elif [ ${#need_apt[@]} -gt 0 ]; then
+    echo "setup: missing system packages. Run: sudo apt-get install -y --no-install-recommends ${all_apt[*]}" >&2
     exit 1
+  else
+    echo "setup: no headless Chromium: the viewer's browser test will skip." \
+         "Run: sudo apt-get install -y --no-install-recommends ${all_apt[*]}" >&2
   fi
 fi
 

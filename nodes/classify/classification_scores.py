@@ -29,7 +29,8 @@ def classification_scores(types: Mapping[str, StrokeTypes], tables: Mapping[str,
     -------
     dict
         ``{"accuracy", "precision", "recall", "n", "errors", "sketches": [{"id", "accuracy",
-        "n", "errors", "model", "fallback"}…]}``; fractions in [0, 1].
+        "precision", "recall", "n", "errors", "model", "fallback"}…]}``; fractions in [0, 1]
+        (precision or recall 0 when undefined: no stroke predicted or labelled Shape).
     """
     if set(types) != set(tables):
         raise ValueError(f"expected the same sketches in types and tables, got {sorted(set(types) ^ set(tables))} in one only")
@@ -47,8 +48,10 @@ def classification_scores(types: Mapping[str, StrokeTypes], tables: Mapping[str,
         pred_all.append(pred)
         errors = int((truth != pred).sum())
         per_sketch.append({"id": sketch_id, "n": int(keep.sum()), "errors": errors,
-                           "accuracy": 1.0 - errors / max(int(keep.sum()), 1), "model": t.model,
-                           "fallback": int(t.fallback.sum())})
+                           "accuracy": 1.0 - errors / max(int(keep.sum()), 1),
+                           "precision": float(precision_score(truth, pred, pos_label=SHAPE, zero_division=0)),
+                           "recall": float(recall_score(truth, pred, pos_label=SHAPE, zero_division=0)),
+                           "model": t.model, "fallback": int(t.fallback.sum())})
     truth, pred = np.concatenate(truth_all), np.concatenate(pred_all)
     return {
         "accuracy": float(accuracy_score(truth, pred)) if truth.size else float("nan"),

@@ -63,14 +63,18 @@ def dbscan_clusters(
     cols = np.concatenate([pairs[:, 1], pairs[:, 0]])
     graph = sparse.csr_matrix((np.concatenate([distance, distance]), (rows, cols)), shape=(m, m))
     graph.sort_indices()
-    if eps is not None:
-        eps_used, source = float(eps), "given"
-    else:
-        nearest = nearest_distances(pairs, distance, m)
-        knee = kneedle_knee(np.sort(nearest), min_span=knee_min_span)
-        eps_used, source = (float(eps_fallback), "fallback") if knee is None else (knee, "knee")
+    eps_used, source = (float(eps), "given") if eps is not None else knee_eps(pairs, scores, m, eps_fallback,
+                                                                              knee_min_span)
     labels = DBSCAN(eps=eps_used, min_samples=min_samples, metric="precomputed").fit(graph).labels_
     return relabel(np.asarray(labels, np.int64)), eps_used, source
+
+
+def knee_eps(pairs: np.ndarray, scores: np.ndarray, m: int, eps_fallback: float,
+             knee_min_span: float) -> tuple[float, str]:
+    """(ε, "knee" or "fallback"): the Kneedle knee of the sorted 1-NN distances of the scored pairs."""
+    nearest = nearest_distances(pairs, np.maximum(1.0 - scores, STORED_ZERO), m)
+    knee = kneedle_knee(np.sort(nearest), min_span=knee_min_span)
+    return (float(eps_fallback), "fallback") if knee is None else (knee, "knee")
 
 
 def nearest_distances(pairs: np.ndarray, distance: np.ndarray, m: int) -> np.ndarray:

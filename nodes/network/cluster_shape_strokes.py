@@ -4,9 +4,13 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
-from ._dbscan import candidate_pairs, dbscan_clusters
+from ._dbscan import candidate_pairs, dbscan_clusters, knee_eps
 from .preprocessed_strokes import PreprocessedStrokes
 from .shape_clusters import ShapeClusters
+
+# An end's outward tangent: the chord from this many widths of arc in from the end to _TANGENT_NEAR in.
+_TANGENT_FAR = 5.0
+_TANGENT_NEAR = 1.0
 
 
 def cluster_shape_strokes(
@@ -19,6 +23,8 @@ def cluster_shape_strokes(
     min_sequence: int = 8,
     knee_min_span: float = 0.1,
     fan_coverage: float = 0.5,
+    continuation_gap: float = 5.0,
+    continuation_angle: float = np.radians(20.0),
 ) -> ShapeClusters:
     """Group the Shape strokes into clusters, one per depicted edge.
 
@@ -46,6 +52,39 @@ def cluster_shape_strokes(
     symmetric as the average of Score(i → j) and Score(j → i) (both come from one
     KD-tree query).
 
+    **Continuations.** An edge is often drawn as two strokes end to end that stop short of
+    each other (collinear, a gap of a few inkWidths), so no point of one is within *r* of the
+    other and the paper scores them 0. A pair (i, j) without a matching-sequence score is
+    then scored by *continuation* when an end of *i* and an end of *j* are within
+    ``g = continuation_gap × min(w_i, w_j)`` of each other and
+
+    * the two ends face each other: each end's outward tangent points along the gap (the
+      vector from that end to the other end; not checked when the ends are within one
+      width of each other, where the gap's direction is noise) and the two tangents are
+      antiparallel, all within ``continuation_angle``. An end's outward tangent is the chord
+      from the point 5 widths of arc in from the end to the point 1 width in (at most half
+      and a quarter of the stroke's length), which averages the ink's jitter and ignores a
+      residual hook in the last width;
+    * the joint is not a vertex: no third stroke has a point within *g* of either end whose
+      tangent turns from the joint's axis (the mean outward direction) by more than
+      ``continuation_angle``. A third edge ending at or crossing the joint (an L, a T,
+      stacked boxes whose vertical edges continue each other) keeps the two strokes apart,
+      also when it stops short of the joint by as much as the two strokes may (*g*; the
+      matching radius plus the gap, ``r + d``, misses strokes of a third edge stopping 3
+      widths short of a vertex the two ends nearly touch); a stroke parallel to the axis
+      there is an over-sketch of one of the two strokes, not another edge, and does not.
+
+    Its score is the ends' ``|t_i · t_j|`` (>= cos continuation_angle), the best over the
+    pairs' ends, so DBSCAN's ε still decides whether it joins; ε itself (its knee) comes from
+    the matching-sequence scores alone, so continuations only add edges to the DBSCAN graph
+    and never move ε (their scores near 1 would otherwise add points at the foot of the 1-NN
+    curve and shift its knee). Candidates come from a
+    KD-tree over the 2m stroke ends, and the third strokes from one over all points (no loop
+    over all pairs). Two collinear edges meeting at a vertex no third stroke marks are
+    indistinguishable from one edge drawn in two strokes and join. The pairs so examined
+    count in ``n_candidates``. Our addition (the paper has no such score);
+    ``continuation_gap = 0`` gives the paper's score.
+
     **Candidate pairs.** Only pairs whose axis-aligned bounding boxes are within *r* of
     each other are examined: a KD-tree over the box centres proposes pairs whose centres
     are within ``h_i + h_max + radius_scale × w_i`` (h: half-diagonal), then the exact
@@ -61,8 +100,8 @@ def cluster_shape_strokes(
     of their first stroke.
 
     **ε.** When ``eps`` is None, ε is the knee of the k-distance plot with k = 1: each
-    stroke's distance to its nearest other stroke (strokes with no scored pair are left
-    out), sorted ascending, located with Kneedle (Satopää et al. 2011): the curve is
+    stroke's distance to its nearest other stroke by the matching-sequence scores (strokes
+    with no such pair are left out; continuation scores do not count), sorted ascending, located with Kneedle (Satopää et al. 2011): the curve is
     normalised to [0, 1]², and for this convex increasing curve the knee is the argmax
     of ``x − y`` (kneed's ``y − x`` after its flip of convex curves), ε its distance.
     ``eps_fallback`` is used instead when the curve has fewer than 3 points, rises by
@@ -98,6 +137,22 @@ def cluster_shape_strokes(
         fan (ignored) when it holds fewer than this fraction of either stroke's points, in
         [0, 1] (0: never). Our choice: 0.5 — two partial over-sketches of an edge from one
         vertex share at least the shorter one's half.
+    continuation_gap : float, default 5.0
+        Largest distance between the facing ends of two continuing strokes, as a multiple of
+        the thinner one's width, >= 0 (0: no continuation score, the paper's). Our choice:
+        5 — the recovery of the topology accepts ends that stop up to 4 widths short of a
+        joint (its continuation, reach and snap scales); two strokes of one edge both
+        stopping short of a common point a little over 2 widths each are still one edge,
+        while a wider gap reads as drawn on purpose. It is also the distance from either end
+        within which a third stroke marks a vertex.
+    continuation_angle : float, default radians(20)
+        Largest angle (radians, in (0, π/2)) between an end's outward tangent and the gap,
+        between the two ends' tangents (antiparallel), and from a third stroke's tangent to
+        the joint's axis for it not to mark a vertex. Our choice: 20° — at the largest gap
+        (5 widths) it allows a lateral offset of 1.7 widths, about the matching radius (1.5)
+        of overlapping strokes; chords over 4 widths of jittery ink scatter by several
+        degrees each; and edges meeting at a vertex almost in line (< 20°) are rare in the
+        sketched objects. Its cosine (0.94) bounds the scores from below.
 
     Returns
     -------
@@ -112,6 +167,10 @@ def cluster_shape_strokes(
     _check_parameters(radius_scale, min_samples, eps, eps_fallback, min_sequence, knee_min_span)
     if not (np.isfinite(fan_coverage) and 0 <= fan_coverage <= 1):
         raise ValueError(f"expected fan_coverage in [0, 1], got {fan_coverage}")
+    if not (np.isfinite(continuation_gap) and continuation_gap >= 0):
+        raise ValueError(f"expected continuation_gap >= 0, got {continuation_gap}")
+    if not (np.isfinite(continuation_angle) and 0 < continuation_angle < np.pi / 2):
+        raise ValueError(f"expected continuation_angle in (0, pi/2), got {continuation_angle}")
     m = strokes.n_strokes
     points = np.asarray(strokes.points.values, dtype=np.float64)
     tangents = np.asarray(strokes.tangents.values, dtype=np.float64)
@@ -147,12 +206,23 @@ def cluster_shape_strokes(
         scores[row] = 0.5 * (forward + backward)
     keep = scores > 0
     pairs, scores = candidates[keep], np.minimum(scores[keep], 1.0)
+    n_candidates = len(candidates)
+    # ε from the matching-sequence scores alone (the paper's), so the continuations only add edges
+    eps_used, source = (float(eps), "given") if eps is not None else knee_eps(pairs, scores, m, eps_fallback,
+                                                                              knee_min_span)
+    if continuation_gap > 0 and m >= 2:
+        more, more_scores, n_more = _continuations(points, tangents, offsets, width, candidates, pairs,
+                                                   continuation_gap, continuation_angle)
+        n_candidates += n_more
+        pairs, scores = np.concatenate([pairs, more]), np.concatenate([scores, more_scores])
+        order = np.lexsort((pairs[:, 1], pairs[:, 0]))
+        pairs, scores = pairs[order], scores[order]
 
-    cluster, eps_used, source = dbscan_clusters(pairs, scores, m, eps=eps, eps_fallback=eps_fallback,
-                                                knee_min_span=knee_min_span, min_samples=min_samples)
+    cluster, _, _ = dbscan_clusters(pairs, scores, m, eps=eps_used, eps_fallback=eps_fallback,
+                                    knee_min_span=knee_min_span, min_samples=min_samples)
     return ShapeClusters(
         stroke_id=stroke_id, cluster=cluster, n_clusters=int(cluster.max(initial=-1)) + 1, eps=eps_used,
-        eps_source=source, pairs=pairs, scores=scores, n_candidates=len(candidates),
+        eps_source=source, pairs=pairs, scores=scores, n_candidates=n_candidates,
     )
 
 
@@ -172,6 +242,83 @@ def _check_parameters(
         raise ValueError(f"expected an integer min_sequence >= 1, got {min_sequence!r}")
     if not (np.isfinite(knee_min_span) and knee_min_span >= 0):
         raise ValueError(f"expected knee_min_span >= 0, got {knee_min_span}")
+
+
+def _continuations(points: np.ndarray, tangents: np.ndarray, offsets: np.ndarray, width: np.ndarray,
+                   candidates: np.ndarray, scored: np.ndarray, gap_scale: float,
+                   angle: float) -> tuple[np.ndarray, np.ndarray, int]:
+    """(pairs (c, 2) i < j, scores (c,), n) of the strokes continuing each other end to end.
+
+    Pairs in *scored* (with a matching-sequence score) are left out; *n* counts the pairs with
+    ends within the gap that are not among the bounding-box *candidates* (newly examined).
+    Hand-written (no library scores stroke continuations), vectorised: end tangents by
+    arc-length look-up, a KD-tree over the 2m ends for the candidates, one over all points
+    for the third strokes near the ends.
+    """
+    m = len(offsets) - 1
+    first, last = offsets[:-1], offsets[1:] - 1
+    step = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    step[first[1:] - 1] = 0.0  # no arc from one stroke's last point to the next one's first
+    arc = np.concatenate([[0.0], np.cumsum(step)])
+    length = arc[last] - arc[first]
+    far = np.minimum(_TANGENT_FAR * width, 0.5 * length)
+    near = np.minimum(_TANGENT_NEAR * width, 0.5 * far)
+
+    def from_start(s: np.ndarray) -> np.ndarray:  # the point s of arc in from each start, in its stroke
+        return np.clip(np.searchsorted(arc, arc[first] + s, side="left"), first, last)
+
+    def from_end(s: np.ndarray) -> np.ndarray:
+        return np.clip(np.searchsorted(arc, arc[last] - s, side="right") - 1, first, last)
+
+    # end slots: 2 i (start of i), 2 i + 1 (end of i)
+    position = np.stack([points[first], points[last]], axis=1).reshape(-1, 3)
+    outward = np.stack([points[from_start(near)] - points[from_start(far)],
+                        points[from_end(near)] - points[from_end(far)]], axis=1).reshape(-1, 3)
+    norm = np.linalg.norm(outward, axis=1)
+    valid = norm > 1e-12 * np.repeat(width, 2)
+    outward = outward / np.where(valid, norm, 1.0)[:, None]
+    slots = cKDTree(position).query_pairs(gap_scale * float(width.max()), output_type="ndarray")
+    if len(slots) == 0:
+        return np.zeros((0, 2), np.int64), np.zeros(0), 0
+    slots = slots[np.lexsort((slots[:, 1], slots[:, 0]))]
+    a, b = slots[:, 0], slots[:, 1]
+    row_a, row_b = a // 2, b // 2
+    w_min = np.minimum(width[row_a], width[row_b])
+    gap = position[b] - position[a]
+    d = np.linalg.norm(gap, axis=1)
+    cos = np.cos(angle)
+    t_a, t_b = outward[a], outward[b]
+    facing = -np.einsum("ij,ij->i", t_a, t_b)
+    along = (np.einsum("ij,ij->i", t_a, gap) >= cos * d) & (-np.einsum("ij,ij->i", t_b, gap) >= cos * d)
+    within = (row_a != row_b) & (d <= gap_scale * w_min)
+    key = np.minimum(row_a, row_b) * m + np.maximum(row_a, row_b)
+    n_new = len(np.setdiff1d(key[within], candidates[:, 0] * m + candidates[:, 1]))
+    ok = within & valid[a] & valid[b] & (facing >= cos) & ((d <= w_min) | along)
+    ok &= ~np.isin(key, scored[:, 0] * m + scored[:, 1])
+    if not ok.any():
+        return np.zeros((0, 2), np.int64), np.zeros(0), n_new
+    a, b, row_a, row_b, t_a, t_b, facing = (x[ok] for x in (a, b, row_a, row_b, t_a, t_b, facing))
+    # the joint is a vertex when a third stroke within the gap of either end runs across the axis
+    n = len(a)
+    axis = t_a - t_b
+    axis /= np.linalg.norm(axis, axis=1, keepdims=True)  # |t_a - t_b| >= sqrt(2 + 2 cos) > 0
+    reach = gap_scale * np.minimum(width[row_a], width[row_b])
+    hits = cKDTree(points).query_ball_point(np.concatenate([position[a], position[b]]), np.tile(reach, 2))
+    count = np.fromiter((len(h) for h in hits), np.int64, count=len(hits))
+    candidate = np.repeat(np.arange(len(hits)) % n, count)
+    point = np.concatenate([np.asarray(h, np.int64) for h in hits]) if count.sum() else candidate
+    row = np.searchsorted(offsets, point, side="right") - 1
+    across = np.abs(np.einsum("ij,ij->i", tangents[point], axis[candidate])) < cos
+    blocking = (row != row_a[candidate]) & (row != row_b[candidate]) & across
+    free = np.bincount(candidate[blocking], minlength=n) == 0
+    lo, hi = np.minimum(row_a, row_b)[free], np.maximum(row_a, row_b)[free]
+    score = np.minimum(facing[free], 1.0)
+    # the best score over a pair's ends (two strokes may continue each other at both ends)
+    order = np.lexsort((-score, hi, lo))
+    lo, hi, score = lo[order], hi[order], score[order]
+    keep = np.ones(len(lo), bool)
+    keep[1:] = (lo[1:] != lo[:-1]) | (hi[1:] != hi[:-1])
+    return np.stack([lo[keep], hi[keep]], axis=1).astype(np.int64), score[keep], n_new
 
 
 def _directional_score(a: np.ndarray, b: np.ndarray, p_a: np.ndarray, p_b: np.ndarray, t_a: np.ndarray,

@@ -32,8 +32,9 @@ class ShapeClusters:
     scores : (p,) float64
         Symmetric Score_Shape of each pair, in (0, 1].
     n_candidates : int
-        Number of stroke pairs examined (bounding boxes within the matching radius);
-        every other pair scored 0 without being examined.
+        Number of stroke pairs examined (bounding boxes within the matching radius, plus
+        the end-to-end pairs the continuation score examined); every other pair scored 0
+        without being examined.
     """
 
     stroke_id: np.ndarray

@@ -89,6 +89,20 @@ def test_sweep_shares_artifacts_and_shows_metrics(capsys, warm_store):
     assert rows[0]["metrics"]["runs"] != rows[1]["metrics"]["runs"]
 
 
+def test_sweep_metric_plot_and_target(capsys, warm_store, tmp_path):
+    plot = tmp_path / "sweep.png"
+    code, rows = _json(capsys, ["sweep", "toy", "--store", warm_store.url, "--scheduler", "sync", "--set",
+                                "smooth.window=3,5", "--metric", "runs", "--plot", str(plot), "--target", "dataset_summary",
+                                "--json"])
+    assert code == 0 and [set(r["metrics"]) for r in rows] == [{"runs"}, {"runs"}]
+    assert plot.read_bytes().startswith(b"\x89PNG")
+    record = warm_store.read_run(rows[0]["run_id"])
+    assert "spectrum" not in {e["node"] for e in record["executions"]}  # only what the target needs
+    assert main(["sweep", "toy", "--store", warm_store.url, "--scheduler", "sync", "--set", "smooth.window=3",
+                 "--metric", "rnus", "--quiet"]) == 2
+    assert "got 'rnus' (did you mean 'runs'?)" in capsys.readouterr().err
+
+
 def test_sweep_grid(capsys, warm_store):
     _, rows = _json(capsys, ["sweep", "toy", "--store", warm_store.url, "--scheduler", "sync",
                              "--set", "smooth.window=3,5", "--set", "summarize.threshold=0.0,0.5", "--json"])

@@ -47,17 +47,24 @@ def test_network_curves_pass_through_their_nodes(built):
     assert strokes.n_strokes > len(shape_ids) - len(dropped_ids)  # some strokes were cut at corners
 
 
-def test_cassie_sketches_give_networks_compared_with_their_sketch_graph():
+def test_cassie_sketches_give_networks_compared_with_their_sketch_graph(built):
     from pipelines.cli_network import cassie_networks
 
     from .conftest import CASSIE
 
     if not (CASSIE / "sketch_history").is_dir():
         pytest.skip(f"CASSIE sample not found at {CASSIE}")
-    rows = {r["sketch"]: r for r in cassie_networks(CASSIE)}
+    store, record = built
+    classifier = next(e["outputs"]["classifier"] for e in record["executions"] if "classifier" in e["outputs"])
+    scores, first = cassie_networks(store, classifier, directory=CASSIE)
+    rows = {r["sketch"]: r for r in scores["sketches"]}
     assert set(rows) == {"01-0-1", "02-1-2", "03-2-1"}
     for r in rows.values():
         assert r["curves"] > 0 and r["junctions"] > 0
+        assert 0 <= r["classified_shape"] <= r["strokes"] and r["model"].startswith("final")
+    # cached: a second run computes nothing; the dataset's classifier is part of the keys
+    _, again = cassie_networks(store, classifier, directory=CASSIE)
+    assert again["summary"]["computed"] == 0 and first["summary"]["computed"] > 0
     # the two structured sketches have a graph; recall is a fraction of its junctions
     for stem in ("02-1-2", "03-2-1"):
         assert rows[stem]["n_graph_junctions"] > 0

@@ -87,13 +87,14 @@ def test_far_apart_strokes_are_never_examined():
         _segment([1, 1, 1], [1.1, 1, 1]),  # far from the others
         _segment([0.1 + 2 * W, 0, 0], [0.2, 0, 0]),  # boxes 2 widths apart: gap > 1.5 widths
     ]
-    result = cluster_shape_strokes(make_strokes(polylines))
+    # the paper's score only: stroke 3 continuing 0 beyond the radius is scored by continuation
+    result = cluster_shape_strokes(make_strokes(polylines), continuation_gap=0.0)
     assert result.n_candidates == 1
     assert result.pairs.tolist() == [[0, 1]]
     assert result.cluster.tolist() == [0, 0, 1, 2]
     # within the radius (1.2 widths gap) the pair is examined and continuing strokes join
     polylines[3] = _segment([0.1 + 1.2 * W, 0, 0], [0.2, 0, 0])
-    result = cluster_shape_strokes(make_strokes(polylines))
+    result = cluster_shape_strokes(make_strokes(polylines), continuation_gap=0.0)
     assert result.n_candidates == 3
     assert {tuple(p) for p in result.pairs.tolist()} <= {(0, 1), (0, 3), (1, 3)}
 
@@ -239,6 +240,13 @@ def test_230_strokes_one_cluster_per_edge_roughly():
         ({"knee_min_span": -0.1}, "knee_min_span >= 0"),
         ({"fan_coverage": 1.5}, r"expected fan_coverage in \[0, 1\]"),
         ({"fan_coverage": -0.1}, r"expected fan_coverage in \[0, 1\]"),
+        ({"continuation_gap": -1.0}, "expected continuation_gap >= 0, got -1.0"),
+        ({"continuation_gap": float("inf")}, "expected continuation_gap >= 0"),
+        ({"continuation_gap": float("nan")}, "expected continuation_gap >= 0"),
+        ({"continuation_angle": 0.0}, r"expected continuation_angle in \(0, pi/2\), got 0.0"),
+        ({"continuation_angle": np.pi / 2}, r"expected continuation_angle in \(0, pi/2\)"),
+        ({"continuation_angle": -0.3}, r"expected continuation_angle in \(0, pi/2\)"),
+        ({"continuation_angle": float("nan")}, r"expected continuation_angle in \(0, pi/2\)"),
     ],
 )
 def test_invalid_parameters(kwargs, match):
@@ -297,3 +305,124 @@ def test_perfect_scores_stay_stored_and_give_a_positive_knee():
     assert result.eps_source == "knee" and 0 < result.eps < 1e-9
     assert result.n_clusters == 6 + 2
     assert result.cluster[:12].tolist() == np.repeat(np.arange(6), 2).tolist()
+
+
+# --------------------------------------------------------------------------- continuations
+
+
+def _jitter(polyline: np.ndarray, seed: int, amount: float = 0.1 * W) -> np.ndarray:
+    """A polyline through 20 points of *polyline* (a segment), each moved by up to *amount*."""
+    t = np.linspace(0, 1, 20)[:, None]
+    dense = polyline[0] + t * (polyline[-1] - polyline[0])
+    return dense + np.random.default_rng(seed).uniform(-amount, amount, size=dense.shape)
+
+
+def _end_to_end(gap: float = 3 * W, angle_deg: float = 0.0) -> list[np.ndarray]:
+    """Stroke 0 along x ending at the origin; stroke 1 starting *gap* further on, turned by *angle_deg*."""
+    a = np.radians(angle_deg)
+    direction = np.array([np.cos(a), np.sin(a), 0.0])
+    start = np.array([gap, 0.0, 0.0]) if angle_deg == 0 else gap * direction
+    return [_jitter(_segment([-0.2, 0, 0], [0, 0, 0]), 0), _jitter(np.array([start, start + 0.2 * direction]), 1)]
+
+
+def test_collinear_strokes_end_to_end_with_a_gap_form_one_cluster():
+    result = cluster_shape_strokes(make_strokes(_end_to_end(3 * W)))
+    assert result.cluster.tolist() == [0, 0]
+    assert result.pairs.tolist() == [[0, 1]]
+    assert 0.99 < _score(result, 0, 1) <= 1.0
+    assert result.n_candidates == 1  # the boxes are 3 widths apart: examined as a continuation only
+    # drawn the other way round (stroke 1 reversed, its start facing away): still one edge
+    reversed_ = make_strokes([_end_to_end(3 * W)[0], _end_to_end(3 * W)[1][::-1]])
+    assert cluster_shape_strokes(reversed_).n_clusters == 1
+
+
+def test_continuation_disabled_gives_the_papers_two_clusters():
+    result = cluster_shape_strokes(make_strokes(_end_to_end(3 * W)), continuation_gap=0.0)
+    assert result.cluster.tolist() == [0, 1]
+    assert result.pairs.shape == (0, 2) and result.n_candidates == 0
+    # a gap beyond continuation_gap × width, or a gap of 3 widths with continuation_gap = 2
+    assert cluster_shape_strokes(make_strokes(_end_to_end(6 * W))).n_clusters == 2
+    assert cluster_shape_strokes(make_strokes(_end_to_end(3 * W)), continuation_gap=2.0).n_clusters == 2
+
+
+def test_continuation_offset_sideways_is_no_continuation():
+    # parallel strokes end to end but 2 widths apart sideways: the gap turns by ~34° from the tangents
+    first, second = _end_to_end(3 * W)
+    result = cluster_shape_strokes(make_strokes([first, second + [0, 2 * W, 0]]))
+    assert result.n_clusters == 2
+
+
+@pytest.mark.parametrize(
+    ("gap", "third"),
+    [
+        (3 * W, _segment([1.5 * W, -0.1, 0], [1.5 * W, 0.1, 0])),  # T: crossing the joint
+        (3 * W, _segment([1.5 * W, 0, 0], [1.5 * W, 0.2, 0])),  # L: ending at the joint
+        (3 * W, _segment([1.5 * W, 2 * W, 0], [1.5 * W, 0.2, 0])),  # ending 2 widths short of the joint
+        # ends 1 width apart, a third edge stopping 3 widths short (beyond radius + gap, 2.5 widths)
+        (1 * W, _segment([0.5 * W, 3 * W, 0], [0.5 * W, 0.2, 0])),
+    ],
+    ids=["T", "L", "L-short", "L-short-tight-joint"],
+)
+def test_a_third_stroke_at_the_joint_marks_a_vertex(gap, third):
+    # stacked boxes: two vertical edges continue each other where a horizontal one meets them
+    result = cluster_shape_strokes(make_strokes([*_end_to_end(gap), third]))
+    assert result.n_clusters == 3
+    assert _score(result, 0, 1) == 0.0
+
+
+def test_an_over_sketch_at_the_joint_does_not_block_the_continuation():
+    # stroke 2 over-sketches stroke 0 (0.3 width aside) and ends at the joint too: parallel there
+    first, second = _end_to_end(3 * W)
+    over = _jitter(_segment([-0.15, 0.3 * W, 0], [0, 0.3 * W, 0]), 2)
+    assert cluster_shape_strokes(make_strokes([first, second, over])).cluster.tolist() == [0, 0, 0]
+
+
+def test_strokes_end_to_end_at_a_corner_stay_apart():
+    # a 60° corner, the ends 1 or 3 widths apart: the tangents are not antiparallel
+    for gap in (1 * W, 3 * W):
+        result = cluster_shape_strokes(make_strokes(_end_to_end(gap, angle_deg=60.0)))
+        assert result.n_clusters == 2
+        assert _score(result, 0, 1) < 0.6
+    # within continuation_angle (10° < 20°) they continue each other
+    assert cluster_shape_strokes(make_strokes(_end_to_end(3 * W, angle_deg=10.0))).n_clusters == 1
+    assert cluster_shape_strokes(make_strokes(_end_to_end(3 * W, angle_deg=10.0)),
+                                 continuation_angle=np.radians(5)).n_clusters == 2
+
+
+def test_a_hook_at_the_end_does_not_turn_the_end_tangent():
+    # the last half width of stroke 0 curls up by 0.4 width: the chord from 5 to 1 widths in ignores it
+    first, second = _end_to_end(3 * W)
+    hooked = np.concatenate([first, [[0.5 * W, 0.4 * W, 0]]])
+    assert cluster_shape_strokes(make_strokes([hooked, second])).n_clusters == 1
+
+
+def test_continuation_is_deterministic_and_keeps_pairs_sorted():
+    polylines = []
+    for k in range(6):  # six edges, each drawn as two strokes end to end; listed in shuffled order
+        y = 0.05 * k
+        polylines += [p + [0, y, 0] for p in _end_to_end((2 + 0.4 * k) * W)]
+    order = np.random.default_rng(3).permutation(len(polylines))
+    strokes = make_strokes([polylines[k] for k in order])
+    first, second = cluster_shape_strokes(strokes), cluster_shape_strokes(strokes)
+    for name in ("cluster", "pairs", "scores"):
+        np.testing.assert_array_equal(getattr(first, name), getattr(second, name))
+    assert first.n_clusters == 6
+    assert np.all(np.diff(first.pairs[:, 0] * len(order) + first.pairs[:, 1]) > 0)
+    inverse = np.argsort(order)
+    assert all(first.cluster[inverse[2 * k]] == first.cluster[inverse[2 * k + 1]] for k in range(6))
+
+
+def test_continuations_do_not_move_the_knee():
+    # the knee sketch plus three edges drawn as two strokes end to end: ε is the paper's
+    polylines = [np.asarray(_knee_sketch().points[k]) for k in range(_knee_sketch().n_strokes)]
+    for k in range(3):
+        polylines += [p + [0, 0.6 + 0.05 * k, 0] for p in _end_to_end(3 * W)]
+    strokes = make_strokes(polylines)
+    with_continuations = cluster_shape_strokes(strokes, min_sequence=2)
+    paper = cluster_shape_strokes(strokes, min_sequence=2, continuation_gap=0.0)
+    assert (with_continuations.eps, with_continuations.eps_source) == (paper.eps, paper.eps_source)
+    assert paper.eps_source == "knee"
+    assert len(with_continuations.pairs) == len(paper.pairs) + 3
+    # the knee's ε (< 1e-3 here) is below their distance (1 − score ≈ 1e-3): they join only with a larger ε
+    assert with_continuations.n_clusters == paper.n_clusters
+    assert cluster_shape_strokes(strokes, min_sequence=2, eps=0.01).n_clusters == paper.n_clusters - 3

@@ -1,0 +1,174 @@
+"""``s2s evaluate``: the evaluation report (report.md, report.json, PNG plots) from the cached artifacts."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from s2s_graph.errors import S2SError
+from s2s_graph.store import Store
+
+from .cassie import CASSIE_DEFAULT
+from .cli_dataset import DEFAULT_NAME, _artifact, _scheduler, _variant
+from .runtimes import PAPER_STAGES, compute_seconds, stage_seconds
+
+#: The dataset artifacts the report reads (everything it prints comes from these and the CASSIE job's).
+REPORT_TARGETS = ("evaluation", "dataset_stats", "relevance", "ablation", "network_scores", "surface_scores",
+                  "baseline_scores", "classifier")
+#: The summary's scalar scores: key -> column of the evaluation tables' means.
+SUMMARY_KEYS = ("shape_ari", "junction_f1", "edge_f1", "curve_deviation", "scribble_ari", "face_f1", "face_f1_global",
+                "chamfer", "fscore_1pct")
+
+
+def machine() -> dict[str, Any]:
+    """What this machine is (cores, memory, CPU, Python), for the runtime table."""
+    memory = None
+    try:
+        with open("/proc/meminfo") as fh:
+            memory = round(int(fh.readline().split()[1]) / 2**20, 1)
+    except (OSError, ValueError, IndexError):
+        pass
+    return {"cores": os.cpu_count(), "memory_gib": memory, "cpu": platform.processor() or platform.machine(),
+            "system": f"{platform.system()} {platform.release()}", "python": platform.python_version()}
+
+
+def build_report(store: Store, record: dict[str, Any], cassie: dict[str, Any] | None, cassie_record: dict | None,
+                 variant: dict[str, Any]) -> dict[str, Any]:
+    """The report as JSON-like data: every figure read from the run's artifacts or key records."""
+    from nodes.evaluation.paper_tables import PAPER_MACHINE, PAPER_RUNTIMES
+
+    from .cli_classifier import report_json
+
+    evaluation = _artifact(store, record, "*", "evaluation")
+    stage_nodes = {n for nodes in PAPER_STAGES.values() for n in nodes}
+    seconds = compute_seconds(store, record, stage_nodes)
+    rows = [{**r, "seconds": stage_seconds(seconds, r["id"])} for r in evaluation["sketches"]]
+    by_id = {r["id"]: r for r in rows}
+    runtime_table = []
+    for sketch_id, paper in PAPER_RUNTIMES.items():
+        if sketch_id not in by_id:
+            continue
+        ours = by_id[sketch_id]["seconds"]
+        runtime_table.append({
+            "id": sketch_id, "paper": paper, "ours": {"scale": by_id[sketch_id]["scale"],
+                                                    "strokes": by_id[sketch_id]["strokes"], **ours},
+            "ratio": {s: (round(paper[s] / ours[s], 1) if ours[s] > 0 else None) for s in PAPER_STAGES},
+        })
+    all_seconds = compute_seconds(store, record)
+    means = evaluation["means"]
+    summary: dict[str, Any] = {
+        "classification": dict(evaluation["classification"]),
+        **{k: means[k] for k in SUMMARY_KEYS},
+        "baselines": {
+            **{name: {"chamfer": means[f"{name}_chamfer"], "fscore_1pct": means[f"{name}_fscore_1pct"]}
+               for name in ("poisson", "ball_pivoting", "alpha_shape")},
+            "global_cycles": {"chamfer": means["chamfer_global"], "fscore_1pct": means["fscore_1pct_global"],
+                              "face_f1": means["face_f1_global"]},
+        },
+        "runtime_s": {
+            "total": round(sum(all_seconds.values()), 2),
+            **{s: round(sum(r["seconds"][s] for r in rows), 2) for s in PAPER_STAGES},
+        },
+    }
+    relevance = _artifact(store, record, "*", "relevance")
+    ablation = _artifact(store, record, "*", "ablation")
+    network, surface = (_artifact(store, record, "*", n) for n in ("network_scores", "surface_scores"))
+    return {
+        "dataset": {**{k: variant.get(k) for k in ("name", "seed", "noise_scale")}, "run_id": record["run_id"],
+                    "store": store.url},
+        "summary": summary,
+        "dataset_table": _artifact(store, record, "*", "dataset_stats"),
+        "classifier": report_json(relevance, ablation),
+        "sketches": rows,
+        "means": means,
+        "by_mode": evaluation["by_mode"],
+        "by_archetype": evaluation["by_archetype"],
+        "paired": evaluation["paired"],
+        "network": {k: network[k] for k in ("cluster_purity", "junction_precision", "junction_recall", "edge_precision",
+                                            "edge_recall")},
+        "surface": {k: surface[k] for k in ("face_precision", "face_recall", "holes_covered", "n_holes", "n_empty",
+                                            "openings_or_non_manifold", "curved_canvas")},
+        "runtime": {"stages": {s: list(n) for s, n in PAPER_STAGES.items()}, "machine": machine(),
+                    "paper_machine": PAPER_MACHINE, "sketches": runtime_table,
+                    "note": "seconds as computed (key records), per sketch, with the run's scheduler; "
+                            "ratio = paper / ours"},
+        "cassie": cassie,
+        "cassie_run_id": cassie_record["run_id"] if cassie_record else None,
+    }
+
+
+def evaluate(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, bytes], str]:
+    """Run (cached) what the report needs and build it: the report, its PNG plots, the classifier tables (markdown)."""
+    from nodes.report.evaluation_plots import evaluation_plots
+
+    from .cli_classifier import _run_targets, report_markdown
+    from .cli_network import cassie_networks
+
+    store, record = _run_targets(args, REPORT_TARGETS, progress=not args.json)
+    cassie = cassie_record = None
+    if (Path(args.cassie) / "sketch_history").is_dir():
+        classifier = next(e["outputs"]["classifier"] for e in record["executions"] if "classifier" in e["outputs"])
+        cassie, cassie_record = cassie_networks(store, classifier, directory=Path(args.cassie),
+                                                scheduler=_scheduler(args))
+    report = build_report(store, record, cassie, cassie_record, _variant(store, args.dataset))
+    tables = report_markdown(_artifact(store, record, "*", "relevance"), _artifact(store, record, "*", "ablation"))
+    return report, evaluation_plots(report), tables
+
+
+def cmd_evaluate(args: argparse.Namespace) -> int:
+    from nodes.report.evaluation_markdown import evaluation_markdown
+
+    started = time.perf_counter()
+    report, plots, classifier_tables = evaluate(args)
+    out = Path(args.output)
+    out.mkdir(parents=True, exist_ok=True)
+    for name, png in plots.items():
+        (out / name).write_bytes(png)
+    (out / "report.md").write_text(evaluation_markdown(report, classifier_tables=classifier_tables, plots=list(plots)))
+    (out / "report.json").write_text(json.dumps(report, indent=2))
+    print(f"s2s: wrote {out / 'report.md'}, {out / 'report.json'} and {len(plots)} plots in "
+          f"{time.perf_counter() - started:.1f} s", file=sys.stderr)
+    if args.json:
+        print(json.dumps(report["summary"], indent=2))
+    else:
+        print(evaluation_markdown(report, classifier_tables=None, plots=[], summary_only=True))
+    return 0
+
+
+def add_evaluate_command(sub: Any, common: Callable[..., None]) -> None:
+    p = sub.add_parser("evaluate", help="the evaluation report: every stage against ground truth, baselines, runtimes")
+    common(p, pipeline=False)
+    p.add_argument("--dataset", default=DEFAULT_NAME, help="dataset variant name (see `s2s dataset build`)")
+    p.add_argument("-o", "--output", default="reports", help="directory for report.md, report.json and plots")
+    p.add_argument("--cassie", default=str(CASSIE_DEFAULT), help="the cassie-sample folder (skipped when absent)")
+    p.set_defaults(func=cmd_evaluate)
+
+
+def bench_evaluate(args: argparse.Namespace) -> dict[str, Any]:
+    """The whole ``s2s evaluate`` cold (into a fresh store) and warm (everything cached), in a subprocess each."""
+    import subprocess
+    import tempfile
+
+    with tempfile.TemporaryDirectory(prefix="s2s-bench-evaluate-") as tmp:
+        command = [sys.executable, "-m", "s2s_graph.cli", "evaluate", "--store", os.path.join(tmp, "store"),
+                   "-o", os.path.join(tmp, "reports"), "--quiet", "--json"]
+        for option, value in (("--scheduler", args.scheduler), ("--workers", args.workers),
+                              ("--cluster", args.cluster), ("--address", args.address)):
+            if value is not None:
+                command += [option, str(value)]
+        figures: dict[str, Any] = {"machine": machine(), "command": " ".join(command[1:])}
+        for label in ("cold", "warm"):
+            t = time.perf_counter()
+            done = subprocess.run(command, capture_output=True, text=True, check=False)
+            figures[f"{label}_s"] = round(time.perf_counter() - t, 2)
+            if done.returncode:
+                raise S2SError(f"s2s evaluate ({label}) failed: {done.stderr.strip().splitlines()[-1:]}")
+        figures["summary"] = json.loads(done.stdout)
+    figures["target_warm_s"] = 5.0
+    return figures

@@ -1,0 +1,470 @@
+"""``s2s reconstruct | view | report | demo``: one sketch or the whole dataset to the designer's files.
+
+``reconstruct`` runs the ``reconstruct`` job on one sketch file with the dataset's classifier
+(trained on first use); ``view``, ``report`` and ``demo`` run the ``reconstruct-dataset`` job
+over the dataset's sketch artifacts, whose stages are cache hits of the dataset job.
+"""
+from __future__ import annotations
+
+import argparse
+import html
+import json
+import sys
+import time
+from collections.abc import Callable, Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+from s2s_graph.errors import InputError, ParameterError, S2SError, close_matches
+from s2s_graph.executor import run
+from s2s_graph.pipeline import Job
+from s2s_graph.records import failure_lines
+from s2s_graph.store import Store
+
+from .cli_dataset import DEFAULT_NAME, _overrides, _scheduler, _store, _variant
+from .cli_import import FORMATS
+from .runtimes import PAPER_STAGES, compute_seconds, stage_seconds
+
+#: Overrides as parsed from ``--set`` / ``--params``: {node: {param: value}}.
+Overrides = dict[str, dict[str, Any]]
+#: The table's GT metrics (columns of the dataset job's ``evaluation``).
+METRICS = ("shape_ari", "junction_f1", "edge_f1", "face_f1", "chamfer")
+NO_SCRIBBLES = "no Scribble strokes found: faces found by global cycle search"
+
+
+def _jobs() -> tuple[Job, Job, Job]:  # imported late: the geometry stack is slow to import
+    from .dataset import dataset_job
+    from .reconstruct import reconstruct_dataset_job, reconstruct_job
+
+    return dataset_job(), reconstruct_job(), reconstruct_dataset_job()
+
+
+def split_overrides(args: argparse.Namespace, job: Job, dataset: Job) -> tuple[Overrides, Overrides]:
+    """``--set`` / ``--params`` for the dataset job and for *job*.
+
+    A node of both gets the value in both (the dataset's scores then match the files); ``items.*``
+    goes to the dataset job (its items), since the command sets *job*'s items itself.
+
+    Raises
+    ------
+    ParameterError
+        A node that is in neither job (with close matches).
+    """
+    from s2s_graph.params import overrides_from
+
+    parsed = overrides_from(args.sets, args.params)
+    known = {*dataset.pipeline.nodes, *job.pipeline.nodes, "items"}
+    for name in parsed:
+        if name not in known:
+            raise ParameterError(f"unknown node '{name}'{close_matches(name, known)}")
+    ours = {n: dict(p) for n, p in parsed.items() if n in job.pipeline.nodes}
+    theirs = {n: dict(p) for n, p in parsed.items() if n in dataset.pipeline.nodes or n == "items"}
+    return theirs, ours
+
+
+_INDEX: dict[str, dict[tuple[str, str], str]] = {}
+
+
+def _hash(record: Mapping[str, Any], item: str, name: str) -> str | None:
+    """Content hash of artifact or source *name* of *item* in *record* (None when it was not made)."""
+    index = _INDEX.get(record["run_id"])
+    if index is None:
+        index = {}
+        for e in record["executions"]:
+            for n, h in e["inputs"].items():
+                if isinstance(h, str):
+                    index.setdefault((e["item"], n), h)
+        for e in record["executions"]:
+            index.update({(e["item"], n): h for n, h in e["outputs"].items()})
+        _INDEX[record["run_id"]] = index
+    return index.get((item, name))
+
+
+def _load(store: Store, record: Mapping[str, Any], item: str, name: str) -> Any:
+    h = _hash(record, item, name)
+    return store.load(h) if h else None
+
+
+def _encode(value: Any) -> bytes:
+    if isinstance(value, bytes):
+        return value
+    if isinstance(value, str):
+        return value.encode("utf-8")
+    return (json.dumps(value, indent=2, sort_keys=True) + "\n").encode("utf-8")
+
+
+def _executions_digest(record: Mapping[str, Any], item: str) -> str:
+    from s2s_graph.hashing import hash_value
+
+    return hash_value(sorted([e["node"], e["key"] or "", e["status"], e["warnings"]]
+                             for e in record["executions"] if e["item"] == item))
+
+
+def write_sketch(store: Store, record: Mapping[str, Any], item: str, out: Path, files: Mapping[str, str],
+                 seconds: Callable[[], Mapping[tuple[str, str], float]], extra: Mapping[str, Any]) -> dict[str, Any]:
+    """Write the *files* (file name -> output name) *item* produced and ``report.json``; return the report.
+
+    Files of a previous run that this one did not make are removed, so *out* never mixes runs. A
+    file whose artifact and size are those the previous ``report.json`` recorded is left as it is,
+    and its summary reused when the item's executions are the same, so a cached rerun is cheap.
+    """
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        old = json.loads((out / "report.json").read_text())
+    except (OSError, ValueError):
+        old = {}
+    previous = old.get("artifacts", {}) if isinstance(old, dict) else {}
+    written, artifacts = [], {}
+    for filename, output in files.items():
+        h, path = _hash(record, item, output), out / filename
+        if h is None:
+            path.unlink(missing_ok=True)
+            continue
+        entry = previous.get(filename) or {}
+        if not (entry.get("hash") == h and path.is_file() and path.stat().st_size == entry.get("bytes")):
+            data = _encode(store.load(h))
+            path.write_bytes(data)
+            entry = {"hash": h, "bytes": len(data)}
+        artifacts[filename] = entry
+        written.append(filename)
+    digest = _executions_digest(record, item)
+    if old.get("executions_digest") == digest and "counts" in old:
+        summary = {k: old[k] for k in SUMMARY_FIELDS}
+    else:
+        summary = sketch_summary(store, record, item, seconds())
+    report = {**extra, "run_id": record["run_id"], "store": store.url,
+              "status": "failed" if summary["failed"] or summary["skipped"] else "ok", **summary,
+              "files": [*written, "report.json"], "artifacts": artifacts, "executions_digest": digest}
+    (out / "report.json").write_bytes(_encode(report))
+    return report
+
+
+#: The fields of :func:`sketch_summary`.
+SUMMARY_FIELDS = ("counts", "model", "face_method", "seconds", "warnings", "dropped", "failed", "skipped")
+
+
+def sketch_summary(store: Store, record: Mapping[str, Any], item: str,
+                   seconds: Mapping[tuple[str, str], float]) -> dict[str, Any]:
+    """Counts, model, per-stage seconds, warnings and failures of one item of a reconstruct run."""
+    from nodes.network.curve_network import JUNCTION
+
+    from .reconstruct import STAGES
+
+    executions = [e for e in record["executions"] if e["item"] == item]
+    sketch = _load(store, record, item, "sketch")
+    types = _load(store, record, item, "stroke_types")
+    network = _load(store, record, item, "curve_network")
+    patches = _load(store, record, item, "patches")
+    faces = _load(store, record, item, "face_cycles")
+    counts: dict[str, Any] = {"strokes": int(sketch.n_strokes) if sketch is not None else None}
+    model: dict[str, Any] | None = None
+    warnings: list[str] = []
+    if types is not None:
+        shape = int(types.predicted.sum())
+        counts |= {"shape": shape, "scribble": len(types.predicted) - shape, "fallback": int(types.fallback.sum())}
+        model = {"model": types.model, "features": list(types.features),
+                 "fallback_features": list(types.fallback_features), "fallback_reason": types.reason or None,
+                 "classifier": _hash(record, item, "classifier")}
+        if types.reason:
+            warnings.append(f"classifier fallback: {types.reason}")
+    if network is not None:
+        counts |= {"curves": int(network.n_curves),
+                   "junctions": int((network.node_kind == JUNCTION).sum()),
+                   "free_ends": int((network.node_kind != JUNCTION).sum())}
+        if network.dropped:
+            warnings.append(f"{len(network.dropped)} unconnected mark(s) left out of the network")
+    if faces is not None and faces.method == "global":
+        warnings.append(NO_SCRIBBLES if types is not None and counts["scribble"] == 0 else
+                        "no Scribble clusters formed: faces found by global cycle search")
+    if patches is not None:
+        counts["patches"] = len(patches.patch_face)
+        if patches.dropped:
+            warnings.append(f"{len(patches.dropped)} face(s) left without a patch (listed under dropped)")
+    warnings += [f"{e['node']}: {w}" for e in executions for w in e["warnings"]]
+    stage_s = {n: round(seconds[item, n], 3) for n in STAGES if (item, n) in seconds}
+    return {
+        "counts": counts,
+        "model": model,
+        "face_method": faces.method if faces is not None else None,
+        "seconds": {"stages": stage_s, "paper_stages": stage_seconds(seconds, item, PAPER_STAGES),
+                    "exports": {e["node"]: round(seconds[item, e["node"]], 3) for e in executions
+                                if e["node"] not in STAGES and (item, e["node"]) in seconds},
+                    "total": round(sum(stage_s.values()), 3)},
+        "warnings": warnings,
+        "dropped": {"curves": list(network.dropped) if network is not None else [],
+                    "faces": list(patches.dropped) if patches is not None else []},
+        "failed": [{"node": e["node"], "error": e["error"]} for e in executions if e["status"] == "failed"],
+        "skipped": [e["node"] for e in executions if e["status"] == "skipped"],
+    }
+
+
+# --------------------------------------------------------------------------- s2s reconstruct
+def cmd_reconstruct(args: argparse.Namespace) -> int:
+    """Reconstruct one sketch file; 0 on success, 1 when a stage failed, 2 when it cannot be imported."""
+    from nodes.sketch.import_sketch import import_sketch
+    from s2s_graph.params import resolve
+
+    from .cli_network import dataset_classifier
+    from .reconstruct import FILES
+
+    dataset, job, _ = _jobs()
+    theirs, ours = split_overrides(args, job, dataset)
+    ours.setdefault("import_sketch", {})["format"] = args.format
+    source = Path(args.sketch)
+    out = Path(args.output) if args.output else Path("s2s-out") / (source.stem or "sketch")
+    # the import first (cheap), so a malformed file fails before any training and writes nothing
+    try:
+        data = source.read_bytes()
+    except OSError as exc:
+        print(f"s2s: error: {InputError(f'expected a readable file, got {exc.strerror}', file=str(source))}",
+              file=sys.stderr)
+        return 2
+    try:
+        import_sketch(data, source.name, **resolve(job, ours)["import_sketch"])
+    except (InputError, ValueError) as exc:
+        print(f"s2s: error: {exc}", file=sys.stderr)
+        return 2
+    started = time.perf_counter()
+    store, classifier = dataset_classifier(args, progress=not args.json, overrides=theirs)
+    overrides = {**ours, "items": {"files": [str(source)], "classifier": classifier}}
+    record = run(job, store, overrides, scheduler=_scheduler(args), progress=not args.json,
+                 bar=False if args.quiet else None)
+    (item,) = record["items"]
+    imported = next(e for e in record["executions"] if e["node"] == "import_sketch")
+    if imported["status"] not in ("computed", "cached", "cutoff"):
+        print(f"s2s: error: {imported['error'].partition(': ')[2] or imported['error']}", file=sys.stderr)
+        return 2
+    report = write_sketch(store, record, item, out, FILES, lambda: compute_seconds(store, record),
+                          {"sketch": str(source), "format": args.format, "dataset": args.dataset})
+    report["wall_s"] = round(time.perf_counter() - started, 3)
+    (out / "report.json").write_bytes(_encode(report))
+    summary, written = report, report["files"][:-1]
+    if args.json:
+        print(json.dumps(report, indent=2, sort_keys=True))
+    if summary["failed"]:
+        first = summary["failed"][0]
+        print(f"s2s: error: {source.name}: stage {first['node']} failed ({first['error']}); wrote "
+              f"{', '.join(written) or 'no output'} and report.json to {out}", file=sys.stderr)
+        return 1
+    counts = summary["counts"]
+    print(f"s2s: {source.name}: {counts['strokes']} strokes ({counts['shape']} Shape / {counts['scribble']} "
+          f"Scribble) -> {counts['curves']} curves, {counts['junctions']} junctions, {counts['patches']} patches "
+          f"in {report['wall_s']:.1f} s; wrote {len(written) + 1} files to {out}", file=sys.stderr)
+    for w in summary["warnings"]:
+        print(f"s2s: warning: {w}", file=sys.stderr)
+    return 0
+
+
+# --------------------------------------------------------------------------- dataset sketches
+def _dataset_run(args: argparse.Namespace, overrides: Overrides, targets: tuple[str, ...], *,
+                 strict: bool) -> tuple[Store, dict]:
+    """The dataset variant's job (cached) up to *targets* (everything when empty)."""
+    from .dataset import dataset_job
+
+    store = _store(args)
+    merged = _overrides(_variant(store, args.dataset))
+    for node_name, params in overrides.items():
+        merged.setdefault(node_name, {}).update(params)
+    record = run(dataset_job(), store, merged, scheduler=_scheduler(args), progress=not args.json,
+                 bar=False if args.quiet else None, targets=targets)
+    failed = [e for e in record["executions"] if e["status"] == "failed"]
+    if failed and strict:
+        raise S2SError(f"{len(failed)} executions failed, first {failed[0]['item']}/{failed[0]['node']}: "
+                       f"{failed[0]['error']}")
+    from s2s_graph.cli import _Refs
+
+    for line in failure_lines(_Refs(record["executions"])):
+        print(line, file=sys.stderr)
+    return store, record
+
+
+def reconstruct_sketches(args: argparse.Namespace, dataset_targets: tuple[str, ...], *,
+                         only: Iterable[str] = (), targets: tuple[str, ...] = (), strict: bool = True,
+                         ) -> tuple[Store, dict, dict]:
+    """Run the dataset job (cached), then ``reconstruct-dataset`` over its sketches (all, or *only*).
+
+    Returns the store, the dataset run record and the reconstruction's run record.
+    """
+    dataset, _, job = _jobs()
+    theirs, ours = split_overrides(args, job, dataset)
+    store, record = _dataset_run(args, theirs, dataset_targets or (), strict=strict)
+    sketches = {e["item"]: e["outputs"]["sketch"] for e in record["executions"]
+                if e["node"] == "simulate_sketch" and e["outputs"]}
+    classifier = _hash(record, "*", "classifier")
+    if classifier is None:
+        raise S2SError("the dataset's classifier could not be trained (see the failures above)")
+    wanted = list(only)
+    unknown = [i for i in wanted if i not in record["items"]]
+    if unknown:
+        raise S2SError(f"expected sketch ids of dataset {args.dataset}, got unknown {unknown}"
+                       f"{close_matches(unknown[0], record['items'])}")
+    chosen = {i: sketches[i] for i in record["items"] if i in sketches and (not wanted or i in wanted)}
+    overrides = {**ours, "items": {"sketches": chosen, "classifier": classifier}}
+    recon = run(job, store, overrides, scheduler=_scheduler(args), progress=not args.json,
+                bar=False if args.quiet else None, targets=targets)
+    return store, record, recon
+
+
+def cmd_view(args: argparse.Namespace) -> int:
+    store, _, recon = reconstruct_sketches(args, ("classifier",), only=[args.id], targets=("viewer_html",))
+    page = _hash(recon, args.id, "viewer_html")
+    if page is None:
+        failed = next(e for e in recon["executions"] if e["status"] == "failed")
+        raise S2SError(f"{args.id}: stage {failed['node']} failed: {failed['error']}")
+    out = Path(args.output or f"{args.id}.html")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_bytes(_encode(store.load(page)))
+    print(f"s2s: wrote {out} (steps (a)-(g), ground truth included); open it in a browser", file=sys.stderr)
+    return 0
+
+
+def _cell(value: Any, digits: int = 3) -> str:
+    if value is None:
+        return "–"
+    return f"{value:.{digits}f}" if isinstance(value, float) else str(value)
+
+
+COLUMNS = (("id", "id"), ("strokes", "strokes"), ("shape", "Shape"), ("scribble", "Scribble"), ("curves", "curves"),
+           ("junctions", "junctions"), ("patches", "patches"), ("shape_ari", "shape ARI"),
+           ("junction_f1", "junction F1"), ("edge_f1", "edge F1"), ("face_f1", "face F1"), ("chamfer", "Chamfer"),
+           ("seconds", "seconds"))
+
+
+def index_html(rows: list[dict[str, Any]], means: Mapping[str, Any] | None, *, title: str) -> str:
+    """The report page: one row per sketch (thumbnail and id linking its viewer), the metrics, the means."""
+    head = "".join(f"<th>{html.escape(label)}</th>" for _, label in COLUMNS)
+    body = []
+    for r in rows:
+        link = f"{html.escape(r['id'])}/view.html"
+        label = html.escape(f"{r.get('mode') or ''} {r.get('archetype') or ''}".strip())
+        cells = [f'<td><a href="{link}"><img src="{html.escape(r["id"])}/thumb.png" alt="{html.escape(r["id"])}" width="160"></a></td>',
+                 f'<td><a href="{link}">{html.escape(r["id"])}</a><br><small>{label}</small></td>']
+        cells += [f"<td>{_cell(r.get(key), 2 if key == 'seconds' else 3)}</td>" for key, _ in COLUMNS[1:]]
+        if r["failed"]:
+            cells.append(f"<td class=w>failed: {html.escape(r['failed'][0]['node'])}</td>")
+        elif r["warnings"]:
+            cells.append(f"<td class=w>{html.escape('; '.join(r['warnings']))}</td>")
+        body.append("<tr>" + "".join(cells) + "</tr>")
+    if means:
+        cells = "".join(f"<td><b>{_cell(means.get(key))}</b></td>" if key in METRICS else "<td></td>"
+                        for key, _ in COLUMNS[1:])
+        body.append(f"<tr><td></td><td><b>dataset mean</b></td>{cells}</tr>")
+    style = ("body{font-family:sans-serif;margin:1.5em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
+             "padding:3px 6px;text-align:right;vertical-align:middle}td:nth-child(2){text-align:left}"
+             ".w{text-align:left;font-size:small;color:#8a5a00;max-width:22em}")
+    return (f"<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{html.escape(title)}</title>"
+            f"<style>{style}</style></head><body>\n<h1>{html.escape(title)}</h1>\n"
+            "<p>Each viewer shows the steps of the reconstruction: (a) input strokes, (b) classification, "
+            "(c) Shape clusters, (d) curves and junctions, (e) Scribble clusters, (f) surface patches, "
+            "(g) ground truth. Metrics against the ground truth (Chamfer as a fraction of the GT diagonal); "
+            "seconds: the method's stages as computed.</p>\n"
+            f"<table><tr><th></th>{head}<th>notes</th></tr>\n" + "\n".join(body) + "\n</table></body></html>\n")
+
+
+def write_dataset_outputs(store: Store, record: dict, recon: dict, out: Path, *, full: bool,
+                          title: str) -> list[dict[str, Any]]:
+    """Every reconstructed sketch's files under ``out/<id>/`` (all of them, or the viewer only), with
+    its ``report.json`` and thumbnail, and ``out/index.html``; returns the table rows (counts, the
+    GT metrics of the dataset's ``evaluation``, seconds)."""
+    import functools
+
+    from .reconstruct import FILES
+
+    files = {**(FILES if full else {"view.html": "viewer_html"}), "thumb.png": "thumbnail"}
+    evaluation = _load(store, record, "*", "evaluation")
+    scores = {r["id"]: r for r in evaluation["sketches"]} if evaluation else {}
+    seconds = functools.cache(lambda: compute_seconds(store, recon))
+    rows = []
+    for item in recon["items"]:
+        row = scores.get(item, {})
+        metrics = {m: row.get(m) for m in METRICS}
+        report = write_sketch(store, recon, item, out / item, files, seconds,
+                              {"sketch": item, "dataset_run_id": record["run_id"], "metrics": metrics})
+        rows.append({"id": item, "mode": row.get("mode"), "archetype": row.get("archetype"), **report["counts"],
+                     **metrics, "seconds": report["seconds"]["total"], "warnings": report["warnings"],
+                     "failed": report["failed"]})
+    (out / "index.html").write_text(index_html(rows, evaluation["means"] if evaluation else None, title=title),
+                                    encoding="utf-8")
+    return rows
+
+
+def print_table(rows: list[dict[str, Any]], means: Mapping[str, Any] | None = None, stream: Any = None) -> None:
+    """The demo's table: one line per sketch, then the dataset means of the GT metrics."""
+    stream = stream or sys.stdout
+    table = [[_cell(r.get(key), 1 if key == "seconds" else 3) for key, _ in COLUMNS] for r in rows]
+    if means:
+        table.append(["mean", *(_cell(means.get(key)) if key in METRICS else "" for key, _ in COLUMNS[1:])])
+    header = [label for _, label in COLUMNS]
+    widths = [max(len(h), *(len(t[i]) for t in table)) if table else len(h) for i, h in enumerate(header)]
+    print("  ".join(h.rjust(w) if i else h.ljust(w) for i, (h, w) in enumerate(zip(header, widths))), file=stream)
+    for t in table:
+        print("  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in enumerate(zip(t, widths))), file=stream)
+
+
+def _only(values: list[str]) -> list[str]:
+    return [v for text in values for v in text.split(",") if v]
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    started = time.perf_counter()
+    store, record, recon = reconstruct_sketches(args, ("evaluation", "classifier"), only=_only(args.only),
+                                                targets=("viewer_html", "thumbnail", "face_cycles"))
+    out = Path(args.output)
+    rows = write_dataset_outputs(store, record, recon, out, full=False, title=f"s2s: dataset {args.dataset}")
+    if args.json:
+        print(json.dumps(rows, indent=2))
+    print(f"s2s: wrote {out / 'index.html'} ({len(rows)} viewers) in {time.perf_counter() - started:.1f} s",
+          file=sys.stderr)
+    return 1 if any(r["failed"] for r in rows) else 0
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    """The dataset, its classifier and scores, then every sketch reconstructed with its files and the index."""
+    started = time.perf_counter()
+    store, record, recon = reconstruct_sketches(args, (), only=_only(args.only), strict=False)
+    out = Path(args.output)
+    rows = write_dataset_outputs(store, record, recon, out, full=True, title=f"s2s demo: dataset {args.dataset}")
+    if args.json:
+        print(json.dumps(rows, indent=2))
+    else:
+        evaluation = _load(store, record, "*", "evaluation")
+        print_table(rows, evaluation["means"] if evaluation else None)
+    failed = record["summary"]["failed"] + recon["summary"]["failed"]
+    print(f"s2s: dataset run {record['run_id']} ({record['summary']['computed']} computed, "
+          f"{record['summary']['cached']} cached), reconstruction run {recon['run_id']} "
+          f"({recon['summary']['computed']} computed, {recon['summary']['cached']} cached), {failed} failed, "
+          f"{time.perf_counter() - started:.1f} s", file=sys.stderr)
+    print(f"s2s: open {(out / 'index.html').resolve()} (one viewer per sketch: {out}/<id>/view.html)",
+          file=sys.stderr)
+    return 1 if failed else 0
+
+
+def add_reconstruct_commands(sub: Any, common: Callable[..., None]) -> None:
+    p = sub.add_parser("reconstruct", help="one sketch file -> network.json, patches.json, strokes.json, "
+                                           "surface.ply/.obj, curves.obj, sketch.3dm, view.html, report.json")
+    common(p, pipeline=False)
+    p.add_argument("sketch", metavar="SKETCH", help="s2s JSON, CASSIE sketch_history JSON, .curves or .obj")
+    p.add_argument("-o", "--output", metavar="OUT/", help="output directory (default: s2s-out/<file stem>/)")
+    p.add_argument("--format", choices=FORMATS, default="auto", help="input format (default: detected)")
+    p.add_argument("--dataset", default=DEFAULT_NAME, help="dataset variant whose classifier types the strokes")
+    p.set_defaults(func=cmd_reconstruct)
+    p = sub.add_parser("view", help="the step-by-step 3D viewer of a dataset sketch, with its ground truth")
+    common(p, pipeline=False)
+    p.add_argument("id", metavar="ID", help="sketch id, e.g. P09_04")
+    p.add_argument("-o", "--output", metavar="FILE.html", help="output page (default: ID.html)")
+    p.add_argument("--dataset", default=DEFAULT_NAME, help="dataset variant name")
+    p.set_defaults(func=cmd_view)
+    for name, func, default, helptext in (
+        ("report", cmd_report, "s2s-report",
+         "index.html linking every dataset sketch's viewer, with thumbnails and the metrics table"),
+        ("demo", cmd_demo, "s2s-out",
+         "the dataset, its classifier, all 47 sketches reconstructed (files under s2s-out/<id>/) and s2s-out/index.html"),
+    ):
+        p = sub.add_parser(name, help=helptext)
+        common(p, pipeline=False)
+        p.add_argument("-o", "--output", default=default, metavar="DIR", help=f"output directory (default: {default})")
+        p.add_argument("--dataset", default=DEFAULT_NAME, help="dataset variant name")
+        p.add_argument("--only", action="append", default=[], metavar="ID[,ID…]",
+                       help="only these sketches (the dataset and its classifier stay whole)")
+        p.set_defaults(func=func)
+

@@ -1,0 +1,149 @@
+"""One sketch -> every stage of the method -> the designer's files (JSON, PLY / OBJ, 3DM, the viewer).
+
+Two jobs over one pipeline: ``reconstruct`` reads sketch files (``File`` sources through
+``import_sketch``); ``reconstruct-dataset`` reads dataset sketches already in the store
+(``Stored`` sources) and adds the ground truth to the viewer and a thumbnail. Both read the
+dataset's classifier as a ``Stored`` source. The stages keep the dataset job's node names and
+parameters, so a dataset sketch's stages are cache hits of the dataset job (keys are content
+based) and only the exports are computed.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from nodes.classify.classify_strokes import classify_strokes
+from nodes.export.curves_obj import curves_obj
+from nodes.export.network_json import network_json
+from nodes.export.patches_json import patches_json
+from nodes.export.sketch_3dm import sketch_3dm
+from nodes.export.strokes_json import strokes_json
+from nodes.export.surface_mesh import surface_mesh
+from nodes.export.viewer_html import viewer_html
+from nodes.features.stroke_features import stroke_features
+from nodes.network.cluster_shape_strokes import cluster_shape_strokes
+from nodes.network.consolidate_clusters import consolidate_clusters
+from nodes.network.preprocess_shape_strokes import preprocess_shape_strokes
+from nodes.network.recover_topology import recover_topology
+from nodes.report.render_preview import render_preview
+from nodes.sketch.import_sketch import import_sketch
+from nodes.surface.cluster_scribble_strokes import cluster_scribble_strokes
+from nodes.surface.discover_cycles import discover_cycles
+from nodes.surface.discover_cycles_global import discover_cycles_global
+from nodes.surface.select_face_cycles import select_face_cycles
+from nodes.surface.triangulate_patches import triangulate_patches
+from s2s_graph.errors import PipelineError
+from s2s_graph.node import node
+from s2s_graph.pipeline import File, Items, Job, Pipeline, Stored, Value
+
+#: Output file name -> the pipeline output written to it (JSON dicts, bytes or str).
+FILES: dict[str, str] = {
+    "network.json": "network_json",
+    "patches.json": "patches_json",
+    "strokes.json": "strokes_json",
+    "surface.ply": "surface_ply",
+    "surface.obj": "surface_obj",
+    "curves.obj": "curves_obj",
+    "sketch.3dm": "sketch_3dm",
+    "view.html": "viewer_html",
+}
+#: The method's stages, in order (the dataset job's node names).
+STAGES = ("stroke_features", "classify_strokes", "preprocess_shape_strokes", "cluster_shape_strokes",
+          "consolidate_clusters", "recover_topology", "cluster_scribble_strokes", "discover_cycles",
+          "discover_cycles_global", "select_face_cycles", "triangulate_patches")
+
+
+def _check_classifier(classifier: str) -> None:
+    if not classifier:
+        raise PipelineError("expected --set items.classifier=<content hash of the dataset's classifier>, got none "
+                            "(`s2s reconstruct`, `s2s view`, `s2s report` and `s2s demo` set it)")
+
+
+def file_items(*, files: tuple[str, ...] = (), classifier: str = "") -> Items:
+    """One item per sketch file, named by its file stem (``_2``, ``_3``… when stems repeat).
+
+    Parameters
+    ----------
+    files : tuple of str
+        Sketch files (any fsspec URL): s2s JSON, CASSIE ``sketch_history`` JSON, ``.curves``, OBJ.
+    classifier : str
+        Content hash of a trained classifier in the run's store (the dataset job's ``classifier``).
+    """
+    _check_classifier(classifier)
+    items: dict[str, dict] = {}
+    for url in files:
+        name = Path(url).name
+        stem = Path(url).stem or "sketch"
+        item, k = stem, 1
+        while item in items:
+            k += 1
+            item = f"{stem}_{k}"
+        items[item] = {"sketch_file": File(url), "sketch_name": Value(name), "classifier": Stored(classifier)}
+    return items
+
+
+def sketch_items(*, sketches: dict | None = None, classifier: str = "") -> Items:
+    """One item per stored sketch artifact.
+
+    Parameters
+    ----------
+    sketches : dict
+        Sketch id -> content hash of its ``Sketch`` artifact in the run's store (the dataset
+        job's ``sketch`` outputs).
+    classifier : str
+        Content hash of a trained classifier in the run's store (the dataset job's ``classifier``).
+    """
+    _check_classifier(classifier)
+    return {str(k): {"sketch": Stored(str(h)), "classifier": Stored(classifier)} for k, h in (sketches or {}).items()}
+
+
+def reconstruct_pipeline(*, from_files: bool) -> Pipeline:
+    """The method's stages and the exports; the sketch imported from a file, or a stored one."""
+    head = [node(import_sketch, inputs=["sketch_file", "sketch_name"], outputs="sketch")] if from_files else []
+    tail = [] if from_files else [
+        node(render_preview, inputs="sketch", outputs="thumbnail", name="thumbnail",
+             params={"views": ((25.0, -60.0),), "dpi": 40}),
+    ]
+    return Pipeline(
+        [
+            *head,
+            # the dataset job's stages, same names and parameters (pipelines/dataset.py)
+            node(stroke_features, inputs="sketch", outputs="features"),
+            node(classify_strokes, inputs=["features", "classifier"], outputs="stroke_types"),
+            node(preprocess_shape_strokes, inputs=["sketch", "stroke_types"], outputs="shape_strokes"),
+            node(cluster_shape_strokes, inputs="shape_strokes", outputs="shape_clusters"),
+            node(consolidate_clusters, inputs=["shape_strokes", "shape_clusters"], outputs="edge_curves"),
+            node(recover_topology, inputs="edge_curves", outputs="curve_network"),
+            node(cluster_scribble_strokes, inputs=["sketch", "stroke_types", "shape_strokes"], outputs="scribble_clusters"),
+            node(discover_cycles, inputs=["curve_network", "scribble_clusters", "sketch"], outputs="scribble_cycles"),
+            node(discover_cycles_global, inputs="curve_network", outputs="global_cycles"),
+            node(select_face_cycles, inputs=["scribble_cycles", "global_cycles", "scribble_clusters"],
+                 outputs="face_cycles"),
+            node(triangulate_patches, inputs=["curve_network", "face_cycles", "scribble_clusters", "sketch"],
+                 outputs="patches"),
+            # the designer's files
+            node(network_json, inputs="curve_network", outputs="network_json"),
+            node(patches_json, inputs=["patches", "face_cycles", "scribble_clusters"], outputs="patches_json"),
+            node(strokes_json, inputs=["stroke_types", "shape_strokes", "shape_clusters", "scribble_clusters"],
+                 outputs="strokes_json"),
+            node(surface_mesh, inputs="patches", outputs="surface_ply", name="surface_ply", params={"format": "ply"}),
+            node(surface_mesh, inputs="patches", outputs="surface_obj", name="surface_obj", params={"format": "obj"}),
+            node(curves_obj, inputs="curve_network", outputs="curves_obj"),
+            node(sketch_3dm, inputs=["sketch", "stroke_types", "curve_network", "patches"], outputs="sketch_3dm"),
+            node(viewer_html, inputs=["sketch", "stroke_types", "shape_strokes", "shape_clusters", "curve_network",
+                                      "scribble_clusters", "patches"], outputs="viewer_html",
+                 params={} if from_files else {"ground_truth": True}),
+            *tail,
+        ],
+        sources=["sketch_file", "sketch_name", "classifier"] if from_files else ["sketch", "classifier"],
+    )
+
+
+def reconstruct_job() -> Job:
+    return Job("reconstruct", reconstruct_pipeline(from_files=True), file_items,
+               "sketch files -> curve network, surface and the designer's files (`s2s reconstruct`)")
+
+
+def reconstruct_dataset_job() -> Job:
+    return Job("reconstruct-dataset", reconstruct_pipeline(from_files=False), sketch_items,
+               "dataset sketches in the store -> the same files, the viewer with ground truth, a thumbnail "
+               "(`s2s view`, `s2s report`, `s2s demo`)")

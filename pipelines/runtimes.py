@@ -1,0 +1,45 @@
+"""Seconds each execution of a run took when it was computed (read from the key records).
+
+A cached execution costs nothing in the run that reuses it; the seconds reported for it are
+those its key record kept from the run that computed it (on whatever workers ran it then).
+"""
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+from s2s_graph.store import Store
+
+#: The paper's runtime table's four stages (Table "RUNTIMES") as our nodes: (i) stroke type
+#: prediction, (ii) clustering Shape strokes (with their preprocessing), (iii) topology recovery
+#: (with the consolidation into curves it refits), (iv) Scribble clustering with cycle discovery
+#: and triangulation (the text's "cycle discovery and geometry generation").
+PAPER_STAGES: dict[str, tuple[str, ...]] = {
+    "i": ("stroke_features", "classify_strokes"),
+    "ii": ("preprocess_shape_strokes", "cluster_shape_strokes"),
+    "iii": ("consolidate_clusters", "recover_topology"),
+    "iv": ("cluster_scribble_strokes", "discover_cycles", "discover_cycles_global", "select_face_cycles",
+           "triangulate_patches"),
+}
+
+
+def compute_seconds(store: Store, record: Mapping[str, Any],
+                    nodes: Iterable[str] | None = None) -> dict[tuple[str, str], float]:
+    """``{(item, node): seconds}`` of the successful executions (of *nodes*, default all), as computed."""
+    wanted = set(nodes) if nodes is not None else None
+    seconds: dict[tuple[str, str], float] = {}
+    for e in record["executions"]:
+        if wanted is not None and e["node"] not in wanted:
+            continue
+        if e["status"] == "computed":
+            seconds[e["item"], e["node"]] = float(e["seconds"])
+        elif e["status"] in ("cached", "cutoff") and e.get("key"):
+            key = store.get_key(e["key"]) or {}
+            seconds[e["item"], e["node"]] = float(key.get("seconds") or 0.0)
+    return seconds
+
+
+def stage_seconds(seconds: Mapping[tuple[str, str], float], item: str,
+                  stages: Mapping[str, Iterable[str]] = PAPER_STAGES) -> dict[str, float]:
+    """Per stage, the summed seconds of its nodes for *item*."""
+    return {stage: round(sum(seconds.get((item, n), 0.0) for n in nodes), 3) for stage, nodes in stages.items()}

@@ -1,0 +1,217 @@
+"""The viewer page in a real browser: headless Chromium (Debian ``chromium`` + ``chromium-driver``,
+installed by ``make test`` as root) opens ``view.html`` from disk, its WebGL scene draws, every
+step's traces are there and draw, and toggling a step in the legend changes the picture.
+
+WebGL runs on SwiftShader (software, no GPU needed). Selenium is given the system chromedriver,
+so Selenium Manager never runs and nothing is downloaded. Without Chromium the tests skip, naming
+the command that installs it; with ``S2S_REQUIRE_BROWSER=1`` (CI) they fail instead.
+"""
+from __future__ import annotations
+
+import io
+import itertools
+import os
+import shutil
+import time
+
+import numpy as np
+import pytest
+
+from nodes.export.viewer_html import DIV_ID, INITIAL_STEP, STEPS, viewer_html
+
+from .helpers import wall_case
+
+pytestmark = pytest.mark.slow
+
+SIX = [key for key in STEPS if key != "ground_truth"]
+INSTALL = "sudo apt-get install -y --no-install-recommends chromium chromium-driver"
+#: Headless Chromium with software WebGL (ANGLE on SwiftShader); ``--use-gl=swiftshader`` gives no WebGL.
+FLAGS = ["--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--use-angle=swiftshader",
+         "--enable-unsafe-swiftshader", "--window-size=1280,900", "--force-device-scale-factor=1",
+         "--no-first-run", "--disable-extensions", "--disable-background-networking",
+         "--disable-component-update", "--disable-sync", "--disable-default-apps"]
+TIMEOUT = 60  # seconds; generous, the CPU may be shared
+
+# a pixel is "ink" unless near white (the scene background); "coloured" if clearly chromatic
+# (the axes, grid and tick labels are grey or nearly so, every step but (d) draws in colour)
+INK, CHROMA = 0.9, 0.3
+
+_GD = f"document.getElementById('{DIV_ID}')"
+
+
+def _unavailable(reason: str):
+    if os.environ.get("S2S_REQUIRE_BROWSER"):
+        pytest.fail(f"{reason} (S2S_REQUIRE_BROWSER is set)")
+    pytest.skip(reason)
+
+
+@pytest.fixture(scope="module")
+def browser():
+    chromium, chromedriver = shutil.which("chromium"), shutil.which("chromedriver")
+    if not (chromium and chromedriver):
+        missing = " and ".join(n for n, p in (("chromium", chromium), ("chromedriver", chromedriver)) if not p)
+        _unavailable(f"headless browser test: {missing} not installed; run: {INSTALL} (make test does, as root)")
+    try:
+        from selenium import webdriver
+        from selenium.webdriver.chrome.service import Service
+    except ImportError:
+        _unavailable("headless browser test: selenium not installed; run: "
+                     ".venv/bin/pip install -c constraints.txt -e '.[test]' (make test does)")
+    options = webdriver.ChromeOptions()
+    options.binary_location = chromium
+    for flag in FLAGS:
+        options.add_argument(flag)
+    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    # an explicit driver path: Selenium Manager is skipped (no lookup, no download)
+    driver = webdriver.Chrome(service=Service(executable_path=chromedriver), options=options)
+    driver.set_page_load_timeout(TIMEOUT)
+    driver.set_script_timeout(TIMEOUT)
+    try:
+        yield driver
+    finally:
+        driver.quit()
+
+
+@pytest.fixture(scope="module")
+def page(tmp_path_factory):
+    case = wall_case()
+    path = tmp_path_factory.mktemp("viewer") / "view.html"
+    path.write_text(viewer_html(case.sketch, case.stroke_types, case.shape_strokes, case.shape_clusters,
+                                case.network, case.scribble_clusters, case.patches), encoding="utf-8")
+    return path
+
+
+@pytest.fixture
+def viewer(browser, page):
+    """The browser with the page freshly loaded and its 3D scene created."""
+    browser.get(page.as_uri())
+    _wait(browser, f"const gd = {_GD}; return !!(gd && gd._fullLayout && gd._fullLayout.scene"
+                   " && gd._fullLayout.scene._scene && gd._fullLayout.scene._scene.glplot)"
+                   " || !!document.querySelector('.no-webgl')",
+          "the plotly 3D scene")
+    if browser.execute_script("return !!document.querySelector('.no-webgl')"):
+        pytest.fail(f"plotly found no WebGL in headless Chromium (flags {' '.join(FLAGS)})")
+    browser.get_log("browser")  # start each test with an empty console log
+    return browser
+
+
+def _wait(driver, script: str, what: str):
+    deadline = time.monotonic() + TIMEOUT
+    while not driver.execute_script(script):
+        if time.monotonic() > deadline:
+            pytest.fail(f"timed out after {TIMEOUT} s waiting for {what}")
+        time.sleep(0.1)
+
+
+def _settle(driver) -> None:
+    """Let plotly and the gl scene redraw: a few animation frames."""
+    driver.execute_async_script("const done = arguments[arguments.length - 1]; let n = 4;"
+                                "const step = () => (--n ? requestAnimationFrame(step) : done());"
+                                "requestAnimationFrame(step);")
+
+
+def _scene(driver) -> np.ndarray:
+    """A screenshot of the WebGL canvas's area of the page, RGB floats in [0, 1]."""
+    from matplotlib import image
+
+    _settle(driver)
+    left, top, width, height, inner = driver.execute_script(
+        f"const r = {_GD}._fullLayout.scene._scene.glplot.canvas.getBoundingClientRect();"
+        "return [r.left, r.top, r.width, r.height, window.innerWidth];")
+    shot = image.imread(io.BytesIO(driver.get_screenshot_as_png()), format="png")[..., :3]
+    scale = shot.shape[1] / inner
+    x0, y0 = max(round(left * scale), 0), max(round(top * scale), 0)
+    crop = shot[y0:round((top + height) * scale), x0:round((left + width) * scale)]
+    assert crop.shape[0] > 200 and crop.shape[1] > 200, f"scene area too small: {crop.shape}"
+    return crop
+
+
+def _ink(picture: np.ndarray) -> float:
+    return float((picture.min(axis=2) < INK).mean())
+
+
+def _coloured(picture: np.ndarray) -> int:
+    return int((np.ptp(picture, axis=2) > CHROMA).sum())
+
+
+def _changed(a: np.ndarray, b: np.ndarray) -> float:
+    return float((np.abs(a - b).max(axis=2) > 0.1).mean())
+
+
+def _traces(driver) -> list[dict]:
+    return driver.execute_script(
+        f"return {_GD}._fullData.map(t => ({{group: t.legendgroup, meta: t.meta, visible: t.visible,"
+        " type: t.type}));")
+
+
+def _visible_groups(driver) -> set[str]:
+    return {t["group"] for t in _traces(driver) if t["visible"] is True}
+
+
+def _console_errors(driver) -> list[str]:
+    return [e["message"] for e in driver.get_log("browser") if e["level"] == "SEVERE"]
+
+
+def test_the_webgl_scene_draws(viewer):
+    gl = viewer.execute_script(
+        f"const glplot = {_GD}._fullLayout.scene._scene.glplot, gl = glplot.gl, c = glplot.canvas;"
+        "const webgl = (typeof WebGL2RenderingContext !== 'undefined' && gl instanceof WebGL2RenderingContext)"
+        "  || gl instanceof WebGLRenderingContext;"
+        "return {webgl: webgl, lost: gl.isContextLost(), canvas: c instanceof HTMLCanvasElement,"
+        " same: (c.getContext('webgl') || c.getContext('webgl2')) === gl, width: c.width, height: c.height,"
+        " renderer: gl.getParameter(gl.RENDERER)};")
+    assert gl["webgl"] and gl["canvas"] and gl["same"] and not gl["lost"], gl
+    assert gl["width"] > 200 and gl["height"] > 200, gl
+    picture = _scene(viewer)
+    # the page opens on (f): a wall patch, one flat colour, fills a good part of the scene
+    assert _visible_groups(viewer) == {INITIAL_STEP}
+    assert _ink(picture) > 0.03, f"scene nearly blank: {_ink(picture):.4f} of it drawn"
+    assert _coloured(picture) > 5000, f"no patch colour in the scene: {_coloured(picture)} coloured pixels"
+    assert _console_errors(viewer) == []
+
+
+def test_all_six_step_groups_are_present_and_each_draws(viewer):
+    from selenium.webdriver.common.by import By
+
+    traces = _traces(viewer)
+    assert [t["group"] for t in traces] == [t["meta"] for t in traces]
+    assert list(dict.fromkeys(t["group"] for t in traces)) == SIX
+    assert viewer.execute_script(f"return {_GD}.data.length") == len(traces)
+    legend = [e.text for e in viewer.find_elements(By.CSS_SELECTOR, ".legend .legendtext")]
+    assert [STEPS[key] for key in SIX] == [text for text in legend if text in STEPS.values()]
+    pictures = {}
+    for key in SIX:
+        (button,) = (b for b in viewer.find_elements(By.CSS_SELECTOR, ".updatemenu-button") if b.text == STEPS[key])
+        button.click()
+        _wait(viewer, f"return {_GD}._fullData.every(t => (t.visible === true) === (t.legendgroup === '{key}'))",
+              f"step {key} shown alone")
+        pictures[key] = picture = _scene(viewer)
+        assert _ink(picture) > 0.004, f"step {key}: scene nearly blank ({_ink(picture):.4f} drawn)"
+        assert _coloured(picture) > 300, f"step {key}: {_coloured(picture)} coloured pixels"
+    for a, b in itertools.pairwise(SIX):
+        assert _changed(pictures[a], pictures[b]) > 0.001, f"steps {a} and {b} look the same"
+    assert _console_errors(viewer) == []
+
+
+def _click_legend_item(driver, name: str) -> None:
+    from selenium.webdriver.common.by import By
+
+    items = [g for g in driver.find_elements(By.CSS_SELECTOR, ".legend .traces")
+             if g.find_element(By.CSS_SELECTOR, ".legendtext").text == name]
+    assert len(items) == 1, f"legend item {name!r}: {len(items)} found"
+    items[0].find_element(By.CSS_SELECTOR, ".legendtoggle").click()
+
+
+def test_toggling_a_step_in_the_legend_changes_the_picture(viewer):
+    before = _scene(viewer)
+    _click_legend_item(viewer, "patch 0")  # legend groupclick "togglegroup": hides every trace of (f)
+    _wait(viewer, f"return {_GD}._fullData.every(t => t.visible !== true)", "step (f) hidden")
+    hidden = _scene(viewer)
+    assert _changed(before, hidden) > 0.02, f"only {_changed(before, hidden):.4f} of the scene changed"
+    assert _coloured(hidden) < 0.05 * _coloured(before)  # the patch is gone
+    _click_legend_item(viewer, "patch 0")
+    _wait(viewer, f"return {_GD}._fullData.every(t => (t.visible === true) === (t.legendgroup === '{INITIAL_STEP}'))",
+          "step (f) shown again")
+    again = _scene(viewer)
+    assert _changed(before, again) < 0.01, "showing step (f) again did not restore the picture"
+    assert _console_errors(viewer) == []

@@ -19,31 +19,23 @@ from nodes.baselines.poisson_surface import poisson_surface
 from nodes.baselines.stroke_point_cloud import stroke_point_cloud
 from nodes.classify.ablation_study import ablation_study
 from nodes.classify.classification_scores import classification_scores
-from nodes.classify.classify_strokes import classify_strokes
 from nodes.classify.feature_significance import feature_significance
 from nodes.classify.train_classifier import train_classifier
 from nodes.classify.training_set import training_set
 from nodes.dataset.dataset_table import dataset_table
 from nodes.dataset.sketch_counts import sketch_counts
 from nodes.evaluation.evaluation_tables import evaluation_tables
-from nodes.features.stroke_features import stroke_features
-from nodes.network.cluster_shape_strokes import cluster_shape_strokes
-from nodes.network.consolidate_clusters import consolidate_clusters
 from nodes.network.evaluate_network import evaluate_network
 from nodes.network.network_scores import network_scores
-from nodes.network.preprocess_shape_strokes import preprocess_shape_strokes
-from nodes.network.recover_topology import recover_topology
 from nodes.simulate.simulate_sketch import simulate_sketch
-from nodes.surface.cluster_scribble_strokes import cluster_scribble_strokes
-from nodes.surface.discover_cycles import discover_cycles
-from nodes.surface.discover_cycles_global import discover_cycles_global
 from nodes.surface.evaluate_surface import evaluate_surface
-from nodes.surface.select_face_cycles import select_face_cycles
 from nodes.surface.surface_scores import surface_scores
 from nodes.surface.triangulate_patches import triangulate_patches
 from s2s_graph.errors import PipelineError
 from s2s_graph.node import node
 from s2s_graph.pipeline import Items, Job, Pipeline, Value
+
+from .stages import method_nodes
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 DEFAULT_MANIFEST = "dataset.toml"
@@ -86,27 +78,15 @@ def dataset_pipeline() -> Pipeline:
             node(simulate_sketch, inputs="spec", outputs="sketch"),
             node(sketch_counts, inputs="sketch", outputs="counts"),
             node(dataset_table, inputs="counts", outputs="dataset_stats", fan_in=True),
-            node(stroke_features, inputs="sketch", outputs="features"),
             node(feature_significance, inputs="features", outputs="relevance", fan_in=True),
+            *method_nodes(),  # (i)-(iv): stroke types, curve network, face cycles, patches (pipelines/stages.py)
             node(training_set, inputs="features", outputs="training_set", fan_in=True),
             node(ablation_study, inputs=["training_set", "relevance"], outputs="ablation"),
             node(train_classifier, inputs=["training_set", "relevance"], outputs="classifier"),
-            node(classify_strokes, inputs=["features", "classifier"], outputs="stroke_types"),
             node(classification_scores, inputs=["stroke_types", "features"], outputs="classification_scores",
                  fan_in=True),
-            node(preprocess_shape_strokes, inputs=["sketch", "stroke_types"], outputs="shape_strokes"),
-            node(cluster_shape_strokes, inputs="shape_strokes", outputs="shape_clusters"),
-            node(consolidate_clusters, inputs=["shape_strokes", "shape_clusters"], outputs="edge_curves"),
-            node(recover_topology, inputs="edge_curves", outputs="curve_network"),
             node(evaluate_network, inputs=["curve_network", "shape_clusters", "shape_strokes", "sketch"], outputs="network_evaluation"),
             node(network_scores, inputs="network_evaluation", outputs="network_scores", fan_in=True),
-            node(cluster_scribble_strokes, inputs=["sketch", "stroke_types", "shape_strokes"], outputs="scribble_clusters"),
-            node(discover_cycles, inputs=["curve_network", "scribble_clusters", "sketch"], outputs="scribble_cycles"),
-            node(discover_cycles_global, inputs="curve_network", outputs="global_cycles"),
-            node(select_face_cycles, inputs=["scribble_cycles", "global_cycles", "scribble_clusters"],
-                 outputs="face_cycles"),
-            node(triangulate_patches, inputs=["curve_network", "face_cycles", "scribble_clusters", "sketch"],
-                 outputs="patches"),
             # the two comparisons of the surfacing issue: no Scribbles (global cycles), no canvas shape
             node(triangulate_patches, inputs=["curve_network", "global_cycles", "scribble_clusters", "sketch"],
                  outputs="global_patches", name="triangulate_global_patches"),

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from nodes.classify.classify_strokes import classify_strokes
 from nodes.export.curves_obj import curves_obj
 from nodes.export.network_json import network_json
 from nodes.export.patches_json import patches_json
@@ -19,21 +18,13 @@ from nodes.export.sketch_3dm import sketch_3dm
 from nodes.export.strokes_json import strokes_json
 from nodes.export.surface_mesh import surface_mesh
 from nodes.export.viewer_html import viewer_html
-from nodes.features.stroke_features import stroke_features
-from nodes.network.cluster_shape_strokes import cluster_shape_strokes
-from nodes.network.consolidate_clusters import consolidate_clusters
-from nodes.network.preprocess_shape_strokes import preprocess_shape_strokes
-from nodes.network.recover_topology import recover_topology
 from nodes.report.render_preview import render_preview
 from nodes.sketch.import_sketch import import_sketch
-from nodes.surface.cluster_scribble_strokes import cluster_scribble_strokes
-from nodes.surface.discover_cycles import discover_cycles
-from nodes.surface.discover_cycles_global import discover_cycles_global
-from nodes.surface.select_face_cycles import select_face_cycles
-from nodes.surface.triangulate_patches import triangulate_patches
 from s2s_graph.errors import PipelineError
 from s2s_graph.node import node
 from s2s_graph.pipeline import File, Items, Job, Pipeline, Stored, Value
+
+from .stages import method_nodes
 
 #: Output file name -> the pipeline output written to it (JSON dicts, bytes or str).
 FILES: dict[str, str] = {
@@ -106,20 +97,7 @@ def reconstruct_pipeline(*, from_files: bool) -> Pipeline:
     return Pipeline(
         [
             *head,
-            # the dataset job's stages, same names and parameters (pipelines/dataset.py)
-            node(stroke_features, inputs="sketch", outputs="features"),
-            node(classify_strokes, inputs=["features", "classifier"], outputs="stroke_types"),
-            node(preprocess_shape_strokes, inputs=["sketch", "stroke_types"], outputs="shape_strokes"),
-            node(cluster_shape_strokes, inputs="shape_strokes", outputs="shape_clusters"),
-            node(consolidate_clusters, inputs=["shape_strokes", "shape_clusters"], outputs="edge_curves"),
-            node(recover_topology, inputs="edge_curves", outputs="curve_network"),
-            node(cluster_scribble_strokes, inputs=["sketch", "stroke_types", "shape_strokes"], outputs="scribble_clusters"),
-            node(discover_cycles, inputs=["curve_network", "scribble_clusters", "sketch"], outputs="scribble_cycles"),
-            node(discover_cycles_global, inputs="curve_network", outputs="global_cycles"),
-            node(select_face_cycles, inputs=["scribble_cycles", "global_cycles", "scribble_clusters"],
-                 outputs="face_cycles"),
-            node(triangulate_patches, inputs=["curve_network", "face_cycles", "scribble_clusters", "sketch"],
-                 outputs="patches"),
+            *method_nodes(),  # the dataset job's stages, same names and parameters
             # the designer's files
             node(network_json, inputs="curve_network", outputs="network_json"),
             node(patches_json, inputs=["patches", "face_cycles", "scribble_clusters"], outputs="patches_json"),

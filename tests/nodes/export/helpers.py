@@ -21,7 +21,13 @@ from nodes.surface.scribble_clusters import ScribbleClusters
 from nodes.surface.triangulate_patches import triangulate_patches
 from s2s_graph.artifacts import Ragged
 from tests.nodes.features.helpers import make_sketch
-from tests.nodes.surface.helpers import W, cube, wall_with_window, window_scribbles
+from tests.nodes.surface.helpers import (
+    W,
+    cube,
+    face_cycles,
+    wall_with_window,
+    window_scribbles,
+)
 
 SCHEMAS = Path(__file__).resolve().parents[3] / "nodes" / "export"
 FIRST_ID = 100  # stroke ids of the hand-made sketches start here (ids are not rows)
@@ -49,34 +55,6 @@ def three_node_network() -> CurveNetwork:
     )
 
 
-def walk_flags(network: CurveNetwork, curves) -> np.ndarray:
-    """Reversal flags that make *curves* a closed walk (the first curve forwards when it can)."""
-    ends = network.curve_nodes
-    first = ends[curves[0]]
-    node = first[1] if len(curves) == 1 or first[1] in ends[curves[1]] else first[0]
-    flags = [int(node == first[0])]
-    for c in curves[1:]:
-        flags.append(int(ends[c][1] == node))
-        node = ends[c][0] if flags[-1] else ends[c][1]
-    return np.array(flags, np.int8)
-
-
-def face_cycles(network: CurveNetwork, outers, clusters, holes=None) -> FaceCycles:
-    """Faces with the given outer curve loops, clusters and hole curve loops (one list per face)."""
-    holes = holes or [[] for _ in outers]
-    loops, face_holes = list(outers), []
-    for face in holes:
-        face_holes.append(np.arange(len(loops), len(loops) + len(face), dtype=np.int64))
-        loops.extend(face)
-    return FaceCycles(
-        cycle_curves=Ragged.from_list([np.asarray(c, np.int64) for c in loops], dtype=np.int64),
-        cycle_reversed=Ragged.from_list([walk_flags(network, c) for c in loops], dtype=np.int8),
-        face_cycle=np.arange(len(outers), dtype=np.int64),
-        face_holes=Ragged.from_list(face_holes, dtype=np.int64),
-        face_cluster=np.asarray(clusters, np.int64),
-        face_cost=np.zeros(len(outers)),
-        method="scribble",
-    )
 
 
 @dataclass(frozen=True)

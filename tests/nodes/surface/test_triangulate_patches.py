@@ -20,6 +20,7 @@ from .helpers import (
     W,
     cube,
     curved_wall,
+    face_cycles,
     face_zigzag,
     make_network,
     scribble_clusters,
@@ -33,34 +34,6 @@ CYLINDER = CANVAS_TYPES.index("cylinder")
 SPHERE = CANVAS_TYPES.index("sphere")
 
 
-def _walk(network, curves) -> np.ndarray:
-    """Reversal flags that make *curves* a closed walk (the first curve forwards when it can)."""
-    ends = network.curve_nodes
-    first = ends[curves[0]]
-    node = first[1] if len(curves) == 1 or first[1] in ends[curves[1]] else first[0]
-    flags = [int(node == first[0])]
-    for c in curves[1:]:
-        flags.append(int(ends[c][1] == node))
-        node = ends[c][0] if flags[-1] else ends[c][1]
-    return np.array(flags, np.int8)
-
-
-def face_cycles(network, outers, clusters, holes=None) -> FaceCycles:
-    """Faces with the given outer curve loops, clusters and hole curve loops (one list per face)."""
-    holes = holes or [[] for _ in outers]
-    loops, face_holes = list(outers), []
-    for face in holes:
-        face_holes.append(np.arange(len(loops), len(loops) + len(face), dtype=np.int64))
-        loops.extend(face)
-    return FaceCycles(
-        cycle_curves=Ragged.from_list([np.asarray(c, np.int64) for c in loops], dtype=np.int64),
-        cycle_reversed=Ragged.from_list([_walk(network, c) for c in loops], dtype=np.int8),
-        face_cycle=np.arange(len(outers), dtype=np.int64),
-        face_holes=Ragged.from_list(face_holes, dtype=np.int64),
-        face_cluster=np.asarray(clusters, np.int64),
-        face_cost=np.zeros(len(outers)),
-        method="scribble",
-    )
 
 
 def _no_scribbles():

@@ -5,7 +5,6 @@ import argparse
 import json
 import os
 import tempfile
-import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -16,7 +15,7 @@ from s2s_graph.store import Store
 
 from .cassie import CASSIE_DEFAULT
 from .cli_dataset import DEFAULT_NAME, _artifact, _overrides, _scheduler, dataset_job
-from .runtimes import compute_seconds
+from .runtimes import compute_seconds, timed
 
 STAGES = ("preprocess_shape_strokes", "cluster_shape_strokes", "consolidate_clusters", "recover_topology")
 
@@ -42,10 +41,10 @@ def bench_network(args: argparse.Namespace) -> dict[str, Any]:
         types = _artifact(store, record, "P09_04", "stroke_types")
         scores = _artifact(store, record, "*", "network_scores")
     seconds: dict[str, float] = {}
-    strokes = _timed(seconds, "preprocess_shape_strokes", lambda: preprocess_shape_strokes(sketch, types))
-    clusters = _timed(seconds, "cluster_shape_strokes", lambda: cluster_shape_strokes(strokes))
-    curves = _timed(seconds, "consolidate_clusters", lambda: consolidate_clusters(strokes, clusters))
-    _timed(seconds, "recover_topology", lambda: recover_topology(curves))
+    strokes = timed(seconds, "preprocess_shape_strokes", lambda: preprocess_shape_strokes(sketch, types))
+    clusters = timed(seconds, "cluster_shape_strokes", lambda: cluster_shape_strokes(strokes))
+    curves = timed(seconds, "consolidate_clusters", lambda: consolidate_clusters(strokes, clusters))
+    timed(seconds, "recover_topology", lambda: recover_topology(curves))
     return {
         "scheduler": scheduler.describe(),
         "P09_04_shape_strokes": int(strokes.n_strokes),
@@ -58,13 +57,6 @@ def bench_network(args: argparse.Namespace) -> dict[str, Any]:
         "network_scores": {k: round(v, 4) for k, v in scores.items() if isinstance(v, float)},
         "failed": record["summary"]["failed"],
     }
-
-
-def _timed(seconds: dict[str, float], name: str, func: Callable[[], Any]) -> Any:
-    t = time.perf_counter()
-    result = func()
-    seconds[name] = time.perf_counter() - t
-    return result
 
 
 # --------------------------------------------------------------------------- s2s network …

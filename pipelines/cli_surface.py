@@ -3,11 +3,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import time
 from collections.abc import Callable
 from typing import Any
 
 from .cli_dataset import DEFAULT_NAME, _artifact
+from .runtimes import timed
 
 #: Stage (iv) of the paper's runtime table as built here: Scribble clustering, cycle discovery, triangulation.
 STAGE_IV = ("cluster_scribble_strokes", "discover_cycles", "triangulate_patches")
@@ -22,18 +22,11 @@ def _stage_iv(sketch: Any, types: Any, shape: Any, network: Any) -> dict[str, fl
     from nodes.surface.triangulate_patches import triangulate_patches
 
     seconds: dict[str, float] = {}
-    clusters = _timed(seconds, "cluster_scribble_strokes", lambda: cluster_scribble_strokes(sketch, types, shape))
-    cycles = _timed(seconds, "discover_cycles", lambda: discover_cycles(network, clusters, sketch))
-    _timed(seconds, "triangulate_patches", lambda: triangulate_patches(network, cycles, clusters, sketch))
-    _timed(seconds, "discover_cycles_global", lambda: discover_cycles_global(network))
+    clusters = timed(seconds, "cluster_scribble_strokes", lambda: cluster_scribble_strokes(sketch, types, shape))
+    cycles = timed(seconds, "discover_cycles", lambda: discover_cycles(network, clusters, sketch))
+    timed(seconds, "triangulate_patches", lambda: triangulate_patches(network, cycles, clusters, sketch))
+    timed(seconds, "discover_cycles_global", lambda: discover_cycles_global(network))
     return seconds
-
-
-def _timed(seconds: dict[str, float], name: str, func: Callable[[], Any]) -> Any:
-    t = time.perf_counter()
-    result = func()
-    seconds[name] = time.perf_counter() - t
-    return result
 
 
 def bench_surface(args: argparse.Namespace) -> dict[str, Any]:

@@ -5,7 +5,8 @@ those its key record kept from the run that computed it (on whatever workers ran
 """
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+import time
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
 from s2s_graph.store import Store
@@ -43,3 +44,11 @@ def stage_seconds(seconds: Mapping[tuple[str, str], float], item: str,
                   stages: Mapping[str, Iterable[str]] = PAPER_STAGES) -> dict[str, float]:
     """Per stage, the summed seconds of its nodes for *item*."""
     return {stage: round(sum(seconds.get((item, n), 0.0) for n in nodes), 3) for stage, nodes in stages.items()}
+
+
+def timed(seconds: dict[str, float], name: str, func: Callable[[], Any]) -> Any:
+    """Call *func*, record its wall seconds as ``seconds[name]`` and return its result (the benchmarks)."""
+    t = time.perf_counter()
+    result = func()
+    seconds[name] = time.perf_counter() - t
+    return result

@@ -39,7 +39,9 @@ def _overrides(variant: dict[str, Any]) -> dict[str, dict[str, Any]]:
 
 
 def _store(args: argparse.Namespace) -> Store:
-    return Store(args.store, verify=args.verify)
+    from s2s_graph.cli import _storage_options
+
+    return Store(args.store, _storage_options(args), verify=args.verify)
 
 
 def _scheduler(args: argparse.Namespace) -> Scheduler:
@@ -108,7 +110,11 @@ def cmd_export(args: argparse.Namespace) -> int:
     store = _store(args)
     _, record = _run_variant(args, _variant(store, args.name), targets=("sketch",))
     os.makedirs(args.dir, exist_ok=True)
-    items = record["items"]
+    wanted = [i for text in args.only for i in text.split(",") if i]
+    unknown = [i for i in wanted if i not in record["items"]]
+    if unknown:
+        raise S2SError(f"expected sketch ids of dataset {args.name}, got unknown {unknown}")
+    items = [i for i in record["items"] if not wanted or i in wanted]
     for item in items:
         with open(os.path.join(args.dir, f"{item}.json"), "wb") as fh:
             fh.write(write_s2s_json(_artifact(store, record, item, "sketch")))
@@ -153,15 +159,16 @@ def synth_spec(archetype: str, strokes: int, *, seed: int, scale: float | None =
 
 
 def cmd_synth(args: argparse.Namespace) -> int:
-    from nodes.simulate.simulate_sketch import simulate_sketch
-    from nodes.sketch.write_s2s_json import write_s2s_json
+    from .synth import synth_document
 
-    spec = synth_spec(args.archetype, args.strokes, seed=args.seed, scale=args.scale)
-    sketch = simulate_sketch(spec, seed=args.seed, noise_scale=args.noise_scale)
-    with open(args.output, "wb") as fh:
-        fh.write(write_s2s_json(sketch))
-    print(f"s2s: {args.output}: {sketch.n_strokes} strokes, {len(sketch.positions)} vertices, "
-          f"complexity {spec['complexity']}", file=sys.stderr)
+    document, complexity = synth_document(args.archetype, args.strokes, seed=args.seed, layout=args.layout,
+                                          scale=args.scale, noise_scale=args.noise_scale)
+    with open(args.output, "w", encoding="utf-8") as fh:
+        json.dump(document, fh)
+    vertices = sum(len(s["vertices"]["position"]) for s in document["strokes"])
+    print(f"s2s: {args.output}: {len(document['strokes'])} strokes, {vertices} vertices, "
+          f"{args.layout} ({len(complexity)} tile{'s' if len(complexity) > 1 else ''}), complexity "
+          f"{','.join(map(str, complexity))}", file=sys.stderr)
     return 0
 
 
@@ -182,6 +189,8 @@ def add_dataset_command(sub: Any, common: Callable[..., None]) -> None:
             p.add_argument("--noise-scale", type=float, default=1.0)
         if name == "export":
             p.add_argument("dir")
+            p.add_argument("--only", action="append", default=[], metavar="ID,…",
+                           help="only these sketches (repeatable; default: all)")
         if name == "preview":
             p.add_argument("id")
             p.add_argument("-o", "--output", required=True)
@@ -192,6 +201,9 @@ def add_dataset_command(sub: Any, common: Callable[..., None]) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--scale", type=float, default=None, help="bounding-box diameter, metres")
     p.add_argument("--noise-scale", type=float, default=1.0)
+    p.add_argument("--layout", choices=("tiled", "dense"), default="tiled",
+                   help="tiled (default): tiles of <= 400 strokes side by side, so the geometry grows with N; "
+                        "dense: one simulated sketch (beyond ~400 strokes it over-sketches the same edges)")
     p.add_argument("-o", "--output", required=True)
     p.set_defaults(func=cmd_synth)
 

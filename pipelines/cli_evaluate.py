@@ -16,7 +16,7 @@ from s2s_graph.store import Store
 
 from .cassie import CASSIE_DEFAULT
 from .cli_dataset import DEFAULT_NAME, _artifact, _scheduler, _variant
-from .runtimes import PAPER_STAGES, compute_seconds, stage_seconds
+from .runtimes import PAPER_STAGES, compute_seconds, paper_runtime_table, stage_seconds
 
 #: The dataset artifacts the report reads (everything it prints comes from these and the CASSIE job's).
 REPORT_TARGETS = ("evaluation", "dataset_stats", "relevance", "ablation", "network_scores", "surface_scores",
@@ -41,7 +41,7 @@ def machine() -> dict[str, Any]:
 def build_report(store: Store, record: dict[str, Any], cassie: dict[str, Any] | None, cassie_record: dict | None,
                  variant: dict[str, Any]) -> dict[str, Any]:
     """The report as JSON-like data: every figure read from the run's artifacts or key records."""
-    from nodes.evaluation.paper_tables import PAPER_MACHINE, PAPER_RUNTIMES
+    from nodes.evaluation.paper_tables import PAPER_MACHINE
 
     from .cli_classifier import report_json
 
@@ -49,17 +49,7 @@ def build_report(store: Store, record: dict[str, Any], cassie: dict[str, Any] | 
     stage_nodes = {n for nodes in PAPER_STAGES.values() for n in nodes}
     seconds = compute_seconds(store, record, stage_nodes)
     rows = [{**r, "seconds": stage_seconds(seconds, r["id"])} for r in evaluation["sketches"]]
-    by_id = {r["id"]: r for r in rows}
-    runtime_table = []
-    for sketch_id, paper in PAPER_RUNTIMES.items():
-        if sketch_id not in by_id:
-            continue
-        ours = by_id[sketch_id]["seconds"]
-        runtime_table.append({
-            "id": sketch_id, "paper": paper, "ours": {"scale": by_id[sketch_id]["scale"],
-                                                    "strokes": by_id[sketch_id]["strokes"], **ours},
-            "ratio": {s: (round(paper[s] / ours[s], 1) if ours[s] > 0 else None) for s in PAPER_STAGES},
-        })
+    runtime_table = paper_runtime_table({r["id"]: r for r in rows})
     all_seconds = compute_seconds(store, record)
     means = evaluation["means"]
     summary: dict[str, Any] = {

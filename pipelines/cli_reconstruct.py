@@ -15,6 +15,8 @@ from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from s2s_graph.errors import InputError, ParameterError, S2SError, close_matches
 from s2s_graph.executor import run
 from s2s_graph.pipeline import Job
@@ -27,8 +29,18 @@ from .runtimes import PAPER_STAGES, compute_seconds, stage_seconds
 
 #: Overrides as parsed from ``--set`` / ``--params``: {node: {param: value}}.
 Overrides = dict[str, dict[str, Any]]
-#: The table's GT metrics (columns of the dataset job's ``evaluation``).
-METRICS = ("shape_ari", "junction_f1", "edge_f1", "face_f1", "chamfer")
+#: The table's GT metrics: column -> (per-sketch evaluation artifact, its key, the dataset-level
+#: scores artifact whose mean is the table's last row). Read from the method's own evaluations,
+#: so the table never waits for the point-cloud baselines of ``evaluation``.
+METRICS: dict[str, tuple[str, str, str]] = {
+    "shape_ari": ("network_evaluation", "cluster_ari", "network_scores"),
+    "junction_f1": ("network_evaluation", "junction_f1", "network_scores"),
+    "edge_f1": ("network_evaluation", "edge_f1", "network_scores"),
+    "face_f1": ("surface_evaluation", "face_f1", "surface_scores"),
+    "chamfer": ("surface_evaluation", "chamfer", "surface_scores"),
+}
+#: What the dataset run must make for the table and the reconstructions (``--only`` runs, ``report``).
+TABLE_TARGETS = ("classifier", "counts", "network_scores", "surface_scores")
 NO_SCRIBBLES = "no Scribble strokes found: faces found by global cycle search"
 
 
@@ -128,19 +140,27 @@ def write_sketch(store: Store, record: Mapping[str, Any], item: str, out: Path, 
         artifacts[filename] = entry
         written.append(filename)
     digest = _executions_digest(record, item)
-    if old.get("executions_digest") == digest and "counts" in old:
+    if old.get("executions_digest") == digest and all(k in old for k in SUMMARY_FIELDS):
         summary = {k: old[k] for k in SUMMARY_FIELDS}
     else:
         summary = sketch_summary(store, record, item, seconds())
-    report = {**extra, "run_id": record["run_id"], "store": store.url,
-              "status": "failed" if summary["failed"] or summary["skipped"] else "ok", **summary,
+    status = "failed" if summary["failed"] or summary["skipped"] else "unusable" if unusable(summary) else "ok"
+    report = {**extra, "run_id": record["run_id"], "store": store.url, "status": status, **summary,
               "files": [*written, "report.json"], "artifacts": artifacts, "executions_digest": digest}
     (out / "report.json").write_bytes(_encode(report))
     return report
 
 
 #: The fields of :func:`sketch_summary`.
-SUMMARY_FIELDS = ("counts", "model", "face_method", "seconds", "warnings", "dropped", "failed", "skipped")
+SUMMARY_FIELDS = ("counts", "model", "face_method", "seconds", "warnings", "dropped", "succeeded", "failed",
+                  "skipped")
+#: Exit status of ``s2s reconstruct`` for a sketch that imports and runs but yields no curve at all.
+UNUSABLE = 3
+
+
+def unusable(summary: Mapping[str, Any]) -> bool:
+    """Every stage ran, but the sketch gave no curve network (so no surface either)."""
+    return not summary["failed"] and not summary["skipped"] and summary["counts"].get("curves") == 0
 
 
 def sketch_summary(store: Store, record: Mapping[str, Any], item: str,
@@ -159,6 +179,11 @@ def sketch_summary(store: Store, record: Mapping[str, Any], item: str,
     counts: dict[str, Any] = {"strokes": int(sketch.n_strokes) if sketch is not None else None}
     model: dict[str, Any] | None = None
     warnings: list[str] = []
+    skipped_strokes = (sketch.meta.get("skipped_strokes") or []) if sketch is not None else []
+    if skipped_strokes:
+        first = skipped_strokes[0]
+        warnings.append(f"{len(skipped_strokes)} invalid stroke(s) skipped on import, first stroke {first['index']}: "
+                        f"{first['reason']}")
     if types is not None:
         shape = int(types.predicted.sum())
         counts |= {"shape": shape, "scribble": len(types.predicted) - shape, "fallback": int(types.fallback.sum())}
@@ -173,11 +198,17 @@ def sketch_summary(store: Store, record: Mapping[str, Any], item: str,
                    "free_ends": int((network.node_kind != JUNCTION).sum())}
         if network.dropped:
             warnings.append(f"{len(network.dropped)} unconnected mark(s) left out of the network")
+        if network.n_curves == 0:
+            warnings.append("no curves formed: " + (
+                "no stroke was classified Shape" if types is not None and counts["shape"] == 0 else
+                "the Shape strokes gave no curve (too short, collapsed to a point, or unconnected marks)"))
     if faces is not None and faces.method == "global":
         warnings.append(NO_SCRIBBLES if types is not None and counts["scribble"] == 0 else
                         "no Scribble clusters formed: faces found by global cycle search")
     if patches is not None:
         counts["patches"] = len(patches.patch_face)
+        if counts["patches"] == 0 and network is not None and network.n_curves > 0:
+            warnings.append("no surface patches formed: the curves close no face")
         if patches.dropped:
             warnings.append(f"{len(patches.dropped)} face(s) left without a patch (listed under dropped)")
     warnings += [f"{e['node']}: {w}" for e in executions for w in e["warnings"]]
@@ -193,6 +224,7 @@ def sketch_summary(store: Store, record: Mapping[str, Any], item: str,
         "warnings": warnings,
         "dropped": {"curves": list(network.dropped) if network is not None else [],
                     "faces": list(patches.dropped) if patches is not None else []},
+        "succeeded": [e["node"] for e in executions if e["status"] in ("computed", "cached", "cutoff")],
         "failed": [{"node": e["node"], "error": e["error"]} for e in executions if e["status"] == "failed"],
         "skipped": [e["node"] for e in executions if e["status"] == "skipped"],
     }
@@ -200,7 +232,9 @@ def sketch_summary(store: Store, record: Mapping[str, Any], item: str,
 
 # --------------------------------------------------------------------------- s2s reconstruct
 def cmd_reconstruct(args: argparse.Namespace) -> int:
-    """Reconstruct one sketch file; 0 on success, 1 when a stage failed, 2 when it cannot be imported."""
+    """Reconstruct one sketch file; 0 on success, 1 when a stage failed, 2 when it cannot be imported, 3
+    (:data:`UNUSABLE`) when every stage ran but no curve could be formed (the files and report.json are
+    written, with the reason among the warnings)."""
     from nodes.sketch.import_sketch import import_sketch
     from s2s_graph.params import resolve
 
@@ -246,6 +280,11 @@ def cmd_reconstruct(args: argparse.Namespace) -> int:
         print(f"s2s: error: {source.name}: stage {first['node']} failed ({first['error']}); wrote "
               f"{', '.join(written) or 'no output'} and report.json to {out}", file=sys.stderr)
         return 1
+    if unusable(summary):
+        reason = next((w for w in summary["warnings"] if w.startswith("no curves formed")), "no curves formed")
+        print(f"s2s: error: {source.name}: unusable sketch: {reason}; wrote {len(written) + 1} files to {out} "
+              "(report.json lists every warning)", file=sys.stderr)
+        return UNUSABLE
     counts = summary["counts"]
     print(f"s2s: {source.name}: {counts['strokes']} strokes ({counts['shape']} Shape / {counts['scribble']} "
           f"Scribble) -> {counts['curves']} curves, {counts['junctions']} junctions, {counts['patches']} patches "
@@ -318,15 +357,20 @@ def cmd_view(args: argparse.Namespace) -> int:
     return 0
 
 
-def _cell(value: Any, digits: int = 3) -> str:
+def _cell(value: Any, key: str = "", *, digits: int = 3) -> str:
+    """A table cell: seconds to *digits* - 1 decimals, Chamfer in % of the GT diagonal (it is ~1e-3)."""
     if value is None:
         return "–"
-    return f"{value:.{digits}f}" if isinstance(value, float) else str(value)
+    if not isinstance(value, float):
+        return str(value)
+    if key == "chamfer":
+        return f"{100 * value:.{digits}f}"
+    return f"{value:.{digits - 1 if key == 'seconds' else digits}f}"
 
 
 COLUMNS = (("id", "id"), ("strokes", "strokes"), ("shape", "Shape"), ("scribble", "Scribble"), ("curves", "curves"),
            ("junctions", "junctions"), ("patches", "patches"), ("shape_ari", "shape ARI"),
-           ("junction_f1", "junction F1"), ("edge_f1", "edge F1"), ("face_f1", "face F1"), ("chamfer", "Chamfer"),
+           ("junction_f1", "junction F1"), ("edge_f1", "edge F1"), ("face_f1", "face F1"), ("chamfer", "Chamfer %"),
            ("seconds", "seconds"))
 
 
@@ -339,14 +383,14 @@ def index_html(rows: list[dict[str, Any]], means: Mapping[str, Any] | None, *, t
         label = html.escape(f"{r.get('mode') or ''} {r.get('archetype') or ''}".strip())
         cells = [f'<td><a href="{link}"><img src="{html.escape(r["id"])}/thumb.png" alt="{html.escape(r["id"])}" width="160"></a></td>',
                  f'<td><a href="{link}">{html.escape(r["id"])}</a><br><small>{label}</small></td>']
-        cells += [f"<td>{_cell(r.get(key), 2 if key == 'seconds' else 3)}</td>" for key, _ in COLUMNS[1:]]
+        cells += [f"<td>{_cell(r.get(key), key)}</td>" for key, _ in COLUMNS[1:]]
         if r["failed"]:
             cells.append(f"<td class=w>failed: {html.escape(r['failed'][0]['node'])}</td>")
         elif r["warnings"]:
             cells.append(f"<td class=w>{html.escape('; '.join(r['warnings']))}</td>")
         body.append("<tr>" + "".join(cells) + "</tr>")
     if means:
-        cells = "".join(f"<td><b>{_cell(means.get(key))}</b></td>" if key in METRICS else "<td></td>"
+        cells = "".join(f"<td><b>{_cell(means.get(key), key)}</b></td>" if key in METRICS else "<td></td>"
                         for key, _ in COLUMNS[1:])
         body.append(f"<tr><td></td><td><b>dataset mean</b></td>{cells}</tr>")
     style = ("body{font-family:sans-serif;margin:1.5em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
@@ -356,7 +400,7 @@ def index_html(rows: list[dict[str, Any]], means: Mapping[str, Any] | None, *, t
             f"<style>{style}</style></head><body>\n<h1>{html.escape(title)}</h1>\n"
             "<p>Each viewer shows the steps of the reconstruction: (a) input strokes, (b) classification, "
             "(c) Shape clusters, (d) curves and junctions, (e) Scribble clusters, (f) surface patches, "
-            "(g) ground truth. Metrics against the ground truth (Chamfer as a fraction of the GT diagonal); "
+            "(g) ground truth. Metrics against the ground truth (Chamfer in % of the GT diagonal); "
             "seconds: the method's stages as computed.</p>\n"
             f"<table><tr><th></th>{head}<th>notes</th></tr>\n" + "\n".join(body) + "\n</table></body></html>\n")
 
@@ -371,29 +415,44 @@ def write_dataset_outputs(store: Store, record: dict, recon: dict, out: Path, *,
     from .reconstruct import FILES
 
     files = {**(FILES if full else {"view.html": "viewer_html"}), "thumb.png": "thumbnail"}
-    evaluation = _load(store, record, "*", "evaluation")
-    scores = {r["id"]: r for r in evaluation["sketches"]} if evaluation else {}
     seconds = functools.cache(lambda: compute_seconds(store, recon))
     rows = []
     for item in recon["items"]:
-        row = scores.get(item, {})
-        metrics = {m: row.get(m) for m in METRICS}
+        counts = _load(store, record, item, "counts") or {}
+        metrics = sketch_metrics(store, record, item)
         report = write_sketch(store, recon, item, out / item, files, seconds,
                               {"sketch": item, "dataset_run_id": record["run_id"], "metrics": metrics})
-        rows.append({"id": item, "mode": row.get("mode"), "archetype": row.get("archetype"), **report["counts"],
-                     **metrics, "seconds": report["seconds"]["total"], "warnings": report["warnings"],
-                     "failed": report["failed"]})
-    (out / "index.html").write_text(index_html(rows, evaluation["means"] if evaluation else None, title=title),
-                                    encoding="utf-8")
+        rows.append({"id": item, "mode": counts.get("mode"), "archetype": counts.get("archetype"),
+                     **report["counts"], **metrics, "seconds": report["seconds"]["total"],
+                     "warnings": report["warnings"], "failed": report["failed"]})
+    (out / "index.html").write_text(index_html(rows, dataset_means(store, record), title=title), encoding="utf-8")
     return rows
+
+
+def _finite(value: Any) -> float | None:
+    return None if value is None or not np.isfinite(value) else float(value)
+
+
+def sketch_metrics(store: Store, record: Mapping[str, Any], item: str) -> dict[str, float | None]:
+    """The table's GT metrics of one dataset sketch (None where a score is undefined or was not made)."""
+    loaded = {name: _load(store, record, item, name) or {} for name in {m[0] for m in METRICS.values()}}
+    return {column: _finite(loaded[source].get(key)) for column, (source, key, _) in METRICS.items()}
+
+
+def dataset_means(store: Store, record: Mapping[str, Any]) -> dict[str, float | None] | None:
+    """The dataset means of the table's GT metrics (None when the scores were not made)."""
+    loaded = {name: _load(store, record, "*", name) for name in {m[2] for m in METRICS.values()}}
+    if any(v is None for v in loaded.values()):
+        return None
+    return {column: _finite(loaded[scores].get(key)) for column, (_, key, scores) in METRICS.items()}
 
 
 def print_table(rows: list[dict[str, Any]], means: Mapping[str, Any] | None = None, stream: Any = None) -> None:
     """The demo's table: one line per sketch, then the dataset means of the GT metrics."""
     stream = stream or sys.stdout
-    table = [[_cell(r.get(key), 1 if key == "seconds" else 3) for key, _ in COLUMNS] for r in rows]
+    table = [[_cell(r.get(key), key, digits=2 if key == "seconds" else 3) for key, _ in COLUMNS] for r in rows]
     if means:
-        table.append(["mean", *(_cell(means.get(key)) if key in METRICS else "" for key, _ in COLUMNS[1:])])
+        table.append(["mean", *(_cell(means.get(key), key) if key in METRICS else "" for key, _ in COLUMNS[1:])])
     header = [label for _, label in COLUMNS]
     widths = [max(len(h), *(len(t[i]) for t in table)) if table else len(h) for i, h in enumerate(header)]
     print("  ".join(h.rjust(w) if i else h.ljust(w) for i, (h, w) in enumerate(zip(header, widths))), file=stream)
@@ -407,7 +466,7 @@ def _only(values: list[str]) -> list[str]:
 
 def cmd_report(args: argparse.Namespace) -> int:
     started = time.perf_counter()
-    store, record, recon = reconstruct_sketches(args, ("evaluation", "classifier"), only=_only(args.only),
+    store, record, recon = reconstruct_sketches(args, TABLE_TARGETS, only=_only(args.only),
                                                 targets=("viewer_html", "thumbnail", "face_cycles"))
     out = Path(args.output)
     rows = write_dataset_outputs(store, record, recon, out, full=False, title=f"s2s: dataset {args.dataset}")
@@ -421,14 +480,15 @@ def cmd_report(args: argparse.Namespace) -> int:
 def cmd_demo(args: argparse.Namespace) -> int:
     """The dataset, its classifier and scores, then every sketch reconstructed with its files and the index."""
     started = time.perf_counter()
-    store, record, recon = reconstruct_sketches(args, (), only=_only(args.only), strict=False)
+    only = _only(args.only)
+    # the whole dataset job (with the baselines and the evaluation report) unless a few sketches are asked for
+    store, record, recon = reconstruct_sketches(args, TABLE_TARGETS if only else (), only=only, strict=False)
     out = Path(args.output)
     rows = write_dataset_outputs(store, record, recon, out, full=True, title=f"s2s demo: dataset {args.dataset}")
     if args.json:
         print(json.dumps(rows, indent=2))
     else:
-        evaluation = _load(store, record, "*", "evaluation")
-        print_table(rows, evaluation["means"] if evaluation else None)
+        print_table(rows, dataset_means(store, record))
     failed = record["summary"]["failed"] + recon["summary"]["failed"]
     print(f"s2s: dataset run {record['run_id']} ({record['summary']['computed']} computed, "
           f"{record['summary']['cached']} cached), reconstruction run {recon['run_id']} "

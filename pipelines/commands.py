@@ -33,3 +33,9 @@ def register(sub: Any, benches: dict[str, Callable[[argparse.Namespace], dict[st
     from .cli_reconstruct import add_reconstruct_commands
 
     add_reconstruct_commands(sub, common)  # reconstruct, view, report and demo
+    from .cli_bench import BENCHES as SCALING_BENCHES
+    from .cli_bench import add_bench_arguments
+
+    for name, bench in SCALING_BENCHES.items():  # scaling, dataset-parallel, paper-runtimes
+        bench.add_arguments = add_bench_arguments  # their options on the `s2s bench` parser
+        benches[name] = bench

@@ -52,3 +52,24 @@ def timed(seconds: dict[str, float], name: str, func: Callable[[], Any]) -> Any:
     result = func()
     seconds[name] = time.perf_counter() - t
     return result
+
+
+def paper_runtime_table(ours: Mapping[str, Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """The paper's runtime table beside ours: one row per sketch of ``PAPER_RUNTIMES`` found in *ours*.
+
+    *ours* maps a sketch id to ``{"scale", "strokes", "seconds": {stage: s}}`` (stages of
+    :data:`PAPER_STAGES`); each row is ``{"id", "paper", "ours": {scale, strokes, <stage>…},
+    "ratio": {stage: paper / ours}}`` (None where ours is 0).
+    """
+    from nodes.evaluation.paper_tables import PAPER_RUNTIMES
+
+    table = []
+    for sketch_id, paper in PAPER_RUNTIMES.items():
+        if sketch_id not in ours:
+            continue
+        row, seconds = ours[sketch_id], ours[sketch_id]["seconds"]
+        table.append({
+            "id": sketch_id, "paper": paper, "ours": {"scale": row["scale"], "strokes": row["strokes"], **seconds},
+            "ratio": {s: (round(paper[s] / seconds[s], 1) if seconds[s] > 0 else None) for s in PAPER_STAGES},
+        })
+    return table

@@ -1,4 +1,4 @@
-"""The ``s2s`` command line: run, demo, plan, sweep, gc, runs, nodes, pipelines, bench."""
+"""The ``s2s`` command line: run, demo, plan, sweep, gc, verify, runs, nodes, pipelines, bench."""
 from __future__ import annotations
 
 import argparse
@@ -8,8 +8,10 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
+from .claims import LEASE_S
 from .errors import S2SError
 from .executor import Scheduler, run
+from .gc import TMP_GRACE_S
 from .params import declared, overrides_from, resolve
 from .records import failure_lines
 from .store import VERIFY_MODES, Store
@@ -29,7 +31,8 @@ def _common(p: argparse.ArgumentParser, *, pipeline: bool = True) -> None:
     p.add_argument("--store", default=os.environ.get("S2S_STORE", DEFAULT_STORE),
                    help="artifact store: a directory or any fsspec URL (memory://, s3://bucket/prefix)")
     p.add_argument("--storage-option", action="append", default=[], metavar="KEY=VALUE",
-                   help="fsspec storage option (repeatable), e.g. endpoint_url=http://127.0.0.1:5000")
+                   help="fsspec storage option (repeatable), e.g. endpoint_url=http://127.0.0.1:5000; a value "
+                        "that parses as JSON (true, false, numbers, {...}) is passed as such, else as a string")
     p.add_argument("--verify", choices=VERIFY_MODES, default="full", help="how cache hits are validated")
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="NODE.PARAM=VALUE",
                    help="override a parameter (repeatable)")
@@ -43,12 +46,16 @@ def _common(p: argparse.ArgumentParser, *, pipeline: bool = True) -> None:
 
 
 def _storage_options(args: argparse.Namespace) -> dict[str, Any]:
+    """``--storage-option K=V`` as fsspec keyword arguments: ``anon=false`` is False, not the string."""
     options: dict[str, Any] = {}
     for text in args.storage_option:
         key, sep, value = text.partition("=")
-        if not sep:
+        if not sep or not key:
             raise S2SError(f"expected --storage-option KEY=VALUE, got {text!r}")
-        options[key] = value
+        try:
+            options[key] = json.loads(value)
+        except ValueError:
+            options[key] = value
     return options
 
 
@@ -69,7 +76,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     job = _job(args.pipeline)
     record = run(job, _store(args), overrides_from(args.sets, args.params), scheduler=_scheduler(args),
                  progress=not args.json or sys.stderr.isatty(), bar=False if args.quiet else None,
-                 targets=getattr(args, "targets", None) or ())
+                 targets=getattr(args, "targets", None) or (), lease_s=getattr(args, "lease_s", LEASE_S))
     summary = record["summary"]
     refs_lines = failure_lines(_Refs(record["executions"]))
     for line in refs_lines:
@@ -142,6 +149,25 @@ def cmd_gc(args: argparse.Namespace) -> int:
         print(f"{verb} {freed['objects']} artifacts ({freed['bytes'] / 2**20:.2f} MiB), {freed['keys']} keys, "
               f"{freed['runs']} run records, {freed['tmp']} stale temporary writes; kept {freed['kept_runs']} runs")
     return 0
+
+
+def cmd_verify(args: argparse.Namespace) -> int:
+    from .verify import verify
+
+    report = verify(_store(args), repair=args.repair, grace_s=args.grace_s)
+    if args.json:
+        print(json.dumps(report, indent=2))
+    else:
+        for finding in report["problems"]:
+            print(f"{'REMOVED ' if args.repair else ''}{finding['kind'].upper():<12} {finding['path']}: "
+                  f"{finding['detail']}")
+        for finding in report["in_flight"]:
+            print(f"IN FLIGHT    {finding['path']}: {finding['detail']} (younger than --grace-s, left alone)")
+        state = "consistent" if report["consistent"] else (
+            f"{len(report['problems'])} problem(s)" + (", all removed" if args.repair else ""))
+        print(f"{report['objects']} artifacts ({report['valid_objects']} valid), {report['keys']} keys, "
+              f"{report['runs']} run records: {state}")
+    return 0 if report["consistent"] or args.repair else 1
 
 
 def cmd_runs(args: argparse.Namespace) -> int:
@@ -227,6 +253,9 @@ def build_parser() -> argparse.ArgumentParser:
     ):
         p = sub.add_parser(name, help=helptext)
         _common(p, pipeline=name != "demo")
+        if name == "run":
+            p.add_argument("--lease-s", type=float, default=LEASE_S,
+                           help="claim lease against concurrent runs on one store (0: no claims)")
         if name in ("run", "sweep"):
             p.add_argument("--target", dest="targets", action="append", default=[], metavar="NAME",
                            help="run only what this output or node needs (repeatable)")
@@ -240,6 +269,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--keep-runs", type=int, default=5)
     p.add_argument("--dry-run", action="store_true")
     p.set_defaults(func=cmd_gc)
+    p = sub.add_parser("verify", help="re-hash every artifact and key record; --repair removes bad ones")
+    _common(p, pipeline=False)
+    p.add_argument("--repair", action="store_true", help="remove corrupt and orphaned items (recomputed next run)")
+    p.add_argument("--grace-s", type=float, default=TMP_GRACE_S,
+                   help="temporary writes and claims younger than this are in flight, never removed")
+    p.set_defaults(func=cmd_verify)
     p = sub.add_parser("runs", help="list past runs")
     _common(p, pipeline=False)
     p.set_defaults(func=cmd_runs)
@@ -255,6 +290,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bench", help="benchmarks that print measured figures")
     p.add_argument("what", choices=sorted(BENCHES))
     _common(p, pipeline=False)
+    for add_arguments in {getattr(b, "add_arguments", None) for b in BENCHES.values()} - {None}:
+        add_arguments(p)  # a domain benchmark's own options (e.g. `s2s bench scaling --sizes`)
     p.set_defaults(func=cmd_bench)
     return parser
 

@@ -8,6 +8,7 @@ schedulers and on any dask.distributed cluster.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import os
 import time
 import traceback
@@ -16,6 +17,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
+from .claims import LEASE_S, claim_or_wait
 from .errors import InputError, S2SError
 from .graph import (
     SOURCE_ERROR,
@@ -61,8 +63,12 @@ def _load_input(b: Binding, hashes: Mapping[str, Any], store: Store) -> Any:
     return store.load(hashes[b.name])
 
 
-def execute(spec: Spec, *deps: Ref) -> Ref:
-    """Run one execution, or serve it from the store. Never raises for node errors."""
+def execute(spec: Spec, *deps: Ref, lease_s: float = LEASE_S) -> Ref:
+    """Run one execution, or serve it from the store. Never raises for node errors.
+
+    With ``lease_s > 0`` a miss is claimed first (:mod:`~s2s_graph.claims`): while another
+    process computes the same key, this one waits for its result instead of duplicating it.
+    """
     start = time.perf_counter()
     refs = {d.exec_id: d for d in deps}
     hashes, skip, warnings = input_hashes(spec, refs)
@@ -72,20 +78,25 @@ def execute(spec: Spec, *deps: Ref) -> Ref:
         return Ref(**base, status=status, error=skip, seconds=time.perf_counter() - start)
     try:
         store = open_store(spec.store_url, dict(spec.storage_options), verify=spec.verify)
-        # Two items whose execution keys coincide may both miss here under a parallel scheduler and
-        # both compute (same bytes, content-addressed); `sync` would report the second as cached.
         key, outputs = lookup(spec, hashes, store)
+        claim = None
+        if outputs is None and lease_s > 0:  # another run (or item with the same key) may be computing it
+            claim, outputs = claim_or_wait(store, key, lambda: lookup(spec, hashes, store)[1], lease_s=lease_s)
         if outputs is not None:
             # A hit below a recomputed node is early cutoff: its inputs came out byte-identical.
             upstream = any(d.status in ("computed", "cutoff") for d in deps)
             return Ref(**base, status="cutoff" if upstream else "cached", key=key, outputs=outputs,
                        inputs=hashes, seconds=time.perf_counter() - start, warnings=warnings)
-        args = [_load_input(b, hashes, store) for b in spec.bindings]
-        values = spec.node.split_outputs(spec.node.func(*args, **spec.params))
-        outputs = {name: store.put(value) for name, value in values.items()}
-        seconds = time.perf_counter() - start
-        store.put_key(key, {"node": spec.node.name, "item": spec.item, "outputs": outputs, "inputs": hashes,
-                            "params": dict(spec.params), "run_id": spec.run_id, "seconds": round(seconds, 6)})
+        try:
+            args = [_load_input(b, hashes, store) for b in spec.bindings]
+            values = spec.node.split_outputs(spec.node.func(*args, **spec.params))
+            outputs = {name: store.put(value) for name, value in values.items()}
+            seconds = time.perf_counter() - start
+            store.put_key(key, {"node": spec.node.name, "item": spec.item, "outputs": outputs, "inputs": hashes,
+                                "params": dict(spec.params), "run_id": spec.run_id, "seconds": round(seconds, 6)})
+        finally:
+            if claim is not None:
+                claim.release()
         return Ref(**base, status="computed", key=key, outputs=outputs, inputs=hashes, seconds=seconds,
                    warnings=warnings)
     except Exception as exc:  # one execution's failure must not stop the others
@@ -134,11 +145,13 @@ class Scheduler:
         return f"{self.kind} ({self.workers or os.cpu_count()} workers)" if self.kind != "sync" else "sync"
 
 
-def _run_graph(pending: list[Spec], refs: Mapping[str, Ref], scheduler: Scheduler, progress: Progress) -> list[Ref]:
+def _run_graph(pending: list[Spec], refs: Mapping[str, Ref], scheduler: Scheduler, progress: Progress,
+               lease_s: float = LEASE_S) -> list[Ref]:
+    task = execute if lease_s == LEASE_S else functools.partial(execute, lease_s=lease_s)
     dsk: dict[str, Any] = {}
     for spec in pending:
         args = [refs[d] if d in refs else TASK_PREFIX + d for d in spec.dep_ids]
-        dsk[TASK_PREFIX + spec.exec_id] = (execute, spec, *args)
+        dsk[TASK_PREFIX + spec.exec_id] = (task, spec, *args)
     keys = list(dsk)
     if scheduler.kind == "distributed":
         return _run_distributed(dsk, keys, scheduler, progress)
@@ -168,9 +181,15 @@ def _run_distributed(dsk: dict[str, Any], keys: list[str], scheduler: Scheduler,
     client = Client(cluster if cluster is not None else scheduler.address)
     try:
         futures = client.get(dsk, keys, sync=False)
+        # The first result of each key: when a worker dies, Dask reruns the tasks whose results it
+        # held, and a rerun is a cache hit of what this run computed; asking the futures again at
+        # the end would report those executions as cached / cutoff.
+        results: dict[str, Ref] = {}
         for future in as_completed(futures):
-            progress.add(future.result().status)
-        return [f.result() for f in futures]
+            if future.key not in results:
+                results[future.key] = future.result()
+                progress.add(results[future.key].status)
+        return [results[f.key] for f in futures]
     finally:
         client.close()
         if cluster is not None:
@@ -225,10 +244,12 @@ def run(
     bar: bool | None = None,
     extra: Mapping[str, Any] | None = None,
     targets: Sequence[str] = (),
+    lease_s: float = LEASE_S,
 ) -> dict[str, Any]:
     """Run *job* and return its run record (already written to the store).
 
-    With *targets* (output or node names) only the nodes they need run.
+    With *targets* (output or node names) only the nodes they need run. *lease_s* is the
+    claim lease of :mod:`~s2s_graph.claims` (0: no claims, concurrent runs may duplicate work).
 
     The record holds ``summary`` (the counts ``s2s run --json`` prints) and one entry per
     execution: item, node, key, status, seconds, inputs' and outputs' content hashes,
@@ -236,6 +257,8 @@ def run(
     """
     scheduler = scheduler or Scheduler()
     check_scheduler(store, scheduler)
+    if lease_s < 0:
+        raise S2SError(f"expected lease_s >= 0 (0 disables claims), got {lease_s}")
     started = time.perf_counter()
     prepared = prepare(job, store, overrides or {})
     if targets:
@@ -245,7 +268,7 @@ def run(
     bar_display = Progress(len(prepared.specs), enabled=progress, bar=bar)
     bar_display.add("cached", len(refs)) if refs else None
     if pending:
-        refs.update({r.exec_id: r for r in _run_graph(pending, refs, scheduler, bar_display)})
+        refs.update({r.exec_id: r for r in _run_graph(pending, refs, scheduler, bar_display, lease_s)})
     bar_display.close()
     wall = time.perf_counter() - started
     ordered = [refs[s.exec_id] for s in prepared.specs]

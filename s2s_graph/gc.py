@@ -44,16 +44,25 @@ def collect(store: Store, *, keep_runs: int = 5, dry_run: bool = False) -> dict[
             freed["runs"] += 1
             if not dry_run:
                 store.remove(store.path("runs", f"{run_id}.json"))
+    for path, age in tmp_entries(store):
+        if age > TMP_GRACE_S:
+            freed["tmp"] += 1
+            if not dry_run:
+                store.remove(path)
+    return freed
+
+
+def entry_mtime(entry: dict[str, Any]) -> float:
+    """Modification time (POSIX seconds) of an fsspec ``ls``/``info`` entry; 0 when unknown."""
+    mtime = entry.get("mtime") or entry.get("LastModified") or entry.get("created") or 0
+    return mtime.timestamp() if hasattr(mtime, "timestamp") else float(mtime)
+
+
+def tmp_entries(store: Store) -> list[tuple[str, float]]:
+    """``(path, age in seconds)`` of every temporary write directory under ``tmp/``."""
     try:
         entries = store.fs.ls(store.path("tmp"), detail=True)
     except FileNotFoundError:
-        entries = []
+        return []
     now = time.time()
-    for entry in entries:
-        mtime = entry.get("mtime") or entry.get("LastModified") or entry.get("created") or 0
-        mtime = mtime.timestamp() if hasattr(mtime, "timestamp") else float(mtime)
-        if now - mtime > TMP_GRACE_S:
-            freed["tmp"] += 1
-            if not dry_run:
-                store.remove(entry["name"])
-    return freed
+    return [(entry["name"], now - entry_mtime(entry)) for entry in entries]

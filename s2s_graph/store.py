@@ -64,8 +64,13 @@ class Store:
             raise StoreError(f"expected verify in {VERIFY_MODES}, got {verify!r}")
         self.url, self.verify = url, verify
         self.storage_options = dict(storage_options or {})
+        fs_options = dict(self.storage_options)
+        if url.split("://", 1)[0] in ("s3", "s3a"):
+            # s3fs (max_concurrency > 1) asks for every file's size (a HEAD) before reading it, to split
+            # large downloads; the store's keys are small, so that only doubled the requests per read
+            fs_options.setdefault("max_concurrency", 1)
         try:
-            self.fs, root = fsspec.core.url_to_fs(url, **self.storage_options)
+            self.fs, root = fsspec.core.url_to_fs(url, **fs_options)
         except (ImportError, ValueError) as exc:
             raise StoreError(f"cannot open store {url!r}: {exc}") from exc
         self.root = root.rstrip("/")
@@ -137,7 +142,6 @@ class Store:
             return content_hash  # already stored: content addressing deduplicates
         marker = canonical_json({"content_hash": content_hash, "manifest": manifest})
         target = self.object_path(content_hash)
-        self.remove(target)  # an incomplete or corrupt earlier copy
         if self.is_local:
             tmp = self.path("tmp", uuid.uuid4().hex)
             for key, data in [*raw.items(), (MARKER, marker)]:
@@ -148,13 +152,27 @@ class Store:
             try:
                 os.rename(tmp, target)  # atomic: the group appears complete or not at all
             except OSError:
-                self.remove(tmp)
-                if self.read_marker(content_hash) is None:
-                    raise  # not a concurrent writer of the same bytes: a real failure
-        else:
+                self._replace_invalid(tmp, target, content_hash)
+        else:  # same hash, same key set: overwrites an incomplete or corrupt copy, never deletes a valid one
             self.fs.pipe({f"{target}/{key}": data for key, data in raw.items()})
             self.write_bytes(f"{target}/{MARKER}", marker)  # the commit: written last
         return content_hash
+
+    def _replace_invalid(self, tmp: str, target: str, content_hash: str) -> None:
+        """*target* exists: keep it if a concurrent writer published it, else move it aside for *tmp*."""
+        if not self.check(content_hash):  # an incomplete or corrupt earlier copy (never a valid one)
+            aside = self.path("tmp", uuid.uuid4().hex)
+            try:
+                os.rename(target, aside)
+            except FileNotFoundError:
+                pass
+            try:
+                os.rename(tmp, target)
+            except OSError:
+                if not self.check(content_hash):
+                    raise  # not a concurrent writer of the same bytes: a real failure
+            self.remove(aside)
+        self.remove(tmp)
 
     def read_marker(self, content_hash: str) -> dict[str, Any] | None:
         marker = self.read_json(f"{self.object_path(content_hash)}/{MARKER}")

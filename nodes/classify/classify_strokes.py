@@ -10,6 +10,17 @@ from ._skops import load_model
 from .stroke_classifier import StrokeClassifier
 from .stroke_types import StrokeTypes
 
+#: Feature values beyond this magnitude count as missing: they only come from degenerate input
+#: (timestamps 1e300 s apart, a time step of 1e-300 s), and the trees compare float32 values
+#: (range ±3.4e38) after the RobustScaler divides by a quantile range, so such a value would make
+#: scikit-learn refuse the whole sketch. Real features are below 1e6.
+_FEATURE_LIMIT = 1e20
+
+
+def _usable(values: np.ndarray) -> np.ndarray:
+    """Finite and within :data:`_FEATURE_LIMIT`."""
+    return np.isfinite(values) & (np.abs(values) <= _FEATURE_LIMIT)
+
 
 def classify_strokes(features: FeatureTable, classifier: StrokeClassifier) -> StrokeTypes:
     """Predicted type and Shape probability of every stroke.
@@ -18,7 +29,8 @@ def classify_strokes(features: FeatureTable, classifier: StrokeClassifier) -> St
     saw it (so dataset-wide metrics downstream are honest); any other sketch by the final
     model. When the sketch lacks a main feature altogether (no stylus or time data: the
     column is all NaN), every stroke goes to the GEO-only fallback model; a single stroke
-    with a missing value does too. Missing inputs are never filled in.
+    with a missing value does too (a value beyond ±1e20, from degenerate input such as timestamps
+    1e300 s apart, counts as missing). Missing inputs are never filled in.
 
     Parameters
     ----------
@@ -38,12 +50,12 @@ def classify_strokes(features: FeatureTable, classifier: StrokeClassifier) -> St
     """
     main = _columns(features, classifier.features)
     geo = _columns(features, classifier.fallback_features)
-    absent = [f for f, col in zip(classifier.features, main.T) if not np.isfinite(col).any()]
-    use_fallback = ~np.isfinite(main).all(axis=1) if not absent else np.ones(features.n_strokes, bool)
-    bad = np.flatnonzero(use_fallback & ~np.isfinite(geo).all(axis=1))
+    absent = [f for f, col in zip(classifier.features, main.T) if not _usable(col).any()]
+    use_fallback = ~_usable(main).all(axis=1) if not absent else np.ones(features.n_strokes, bool)
+    bad = np.flatnonzero(use_fallback & ~_usable(geo).all(axis=1))
     if bad.size:
         row = int(bad[0])
-        lacking = [f for f, v in zip(classifier.fallback_features, geo[row]) if not np.isfinite(v)]
+        lacking = [f for f, v in zip(classifier.fallback_features, geo[row]) if not _usable(v)]
         raise ValueError(
             f"stroke {int(features.stroke_id[row])}: expected values for the fallback model's features "
             f"{list(classifier.fallback_features)}, got none for {lacking} ({bad.size} strokes in all)"

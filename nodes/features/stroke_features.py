@@ -43,6 +43,8 @@ Choices the paper leaves open (each also stated where it is made):
 """
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
 from scipy.spatial import cKDTree
 
@@ -57,6 +59,11 @@ from .feature_table import FEATURES, GEO, STY, FeatureTable
 _BUCKET_ARC = 1.5
 #: At most this many vertices per bucket (a pen resting in place makes no arc length).
 _BUCKET_MAX = 64
+#: The ColorShift centre-pair search of a class of more than _CHUNK_BUCKETS buckets is split
+#: into chunks of about _PAIR_BUDGET pairs each when it has more (bounds its memory where many
+#: strokes overlap; no effect on the result).
+_CHUNK_BUCKETS = 50_000
+_PAIR_BUDGET = 4_000_000
 
 
 def stroke_features(
@@ -334,22 +341,27 @@ def _neighbour_strokes(xyz: np.ndarray, stroke: np.ndarray, arc: np.ndarray, wid
     owner = stroke[starts]
     reach = radius * width[owner] + 2.0 * rho
 
-    b1, b2 = _centre_pairs(centre.T, reach)
-    s1, s2 = owner[b1], owner[b2]
-    s1, s2 = np.minimum(s1, s2), np.maximum(s1, s2)  # the bucket tests are symmetric
-    keep = s1 != s2
-    b1, b2, s1, s2 = b1[keep], b2[keep], s1[keep], s2[keep]
-    threshold = 0.5 * radius * (width[s1] + width[s2])
-    gap = centre[:, b1] - centre[:, b2]
-    d = np.sqrt(np.einsum("ij,ij->j", gap, gap))
-    candidate = d <= threshold + rho[b1] + rho[b2]
-    b1, b2, s1, s2, threshold, d = (a[candidate] for a in (b1, b2, s1, s2, threshold, d))
-    pair_code = s1 * n + s2
-    proven = np.unique(pair_code[d <= threshold])
+    proven = np.zeros(0, dtype=np.int64)
+    unsettled = []  # per chunk of centre pairs: (b1, b2, threshold, pair code) of the candidates not yet proven
+    for b1, b2 in _centre_pairs(centre.T, reach):
+        s1, s2 = owner[b1], owner[b2]
+        s1, s2 = np.minimum(s1, s2), np.maximum(s1, s2)  # the bucket tests are symmetric
+        keep = s1 != s2
+        b1, b2, s1, s2 = b1[keep], b2[keep], s1[keep], s2[keep]
+        threshold = 0.5 * radius * (width[s1] + width[s2])
+        gap = centre[:, b1] - centre[:, b2]
+        d = np.sqrt(np.einsum("ij,ij->j", gap, gap))
+        candidate = d <= threshold + rho[b1] + rho[b2]
+        b1, b2, s1, s2, threshold, d = (a[candidate] for a in (b1, b2, s1, s2, threshold, d))
+        pair_code = s1 * n + s2
+        proven = np.union1d(proven, pair_code[d <= threshold])
+        open_ = ~np.isin(pair_code, proven)
+        unsettled.append((b1[open_], b2[open_], threshold[open_], pair_code[open_]))
 
-    open_ = ~np.isin(pair_code, proven)
-    if np.any(open_):
-        b1, b2, threshold, code = b1[open_], b2[open_], threshold[open_], pair_code[open_]
+    b1, b2, threshold, code = (np.concatenate(x) for x in zip(*unsettled))
+    open_ = ~np.isin(code, proven)  # proven by a later chunk's centres
+    b1, b2, threshold, code = b1[open_], b2[open_], threshold[open_], code[open_]
+    if len(code):
         proven = np.union1d(proven, code[_buckets_touch(xyz, starts, size, bucket, b1, b2, threshold)])
     return np.column_stack([proven // n, proven % n]).astype(np.int64)
 
@@ -381,28 +393,44 @@ def _buckets_touch(xyz: np.ndarray, starts: np.ndarray, size: np.ndarray, bucket
     return touch
 
 
-def _centre_pairs(centre: np.ndarray, reach: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Index pairs (b1, b2) of bucket centres closer than the larger of their two reaches.
+def _centre_pairs(centre: np.ndarray, reach: np.ndarray) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """Index pairs (b1, b2) of bucket centres closer than the larger of their two reaches, in chunks.
 
     Buckets are grouped by reach into classes within a factor 2 (usually one class: inkWidths
     of a sketch differ little); each pair of classes is searched with one scipy query at the
     larger class' maximum reach, so a single wide stroke does not inflate every search. The
-    result is a superset of the pairs the caller keeps.
+    result is a superset of the pairs the caller keeps. A class of more than
+    :data:`_CHUNK_BUCKETS` buckets whose pairs (counted first) exceed :data:`_PAIR_BUDGET`
+    is searched in chunks of query buckets, each yielding about that many pairs, so memory
+    stays bounded where many strokes overlap (the pairs grow with the square of the strokes
+    drawn over one place).
     """
     level = np.floor(np.log2(reach / reach.min())).astype(np.int64)
     classes = [np.flatnonzero(level == value) for value in np.unique(level)]
     trees = [cKDTree(centre[members]) for members in classes]
-    found_1, found_2 = [], []
     for a, (members_a, tree_a) in enumerate(zip(classes, trees)):
         r = float(reach[members_a].max())
-        pairs = tree_a.query_pairs(r, output_type="ndarray")
-        found_1.append(members_a[pairs[:, 0]])
-        found_2.append(members_a[pairs[:, 1]])
-        for members_b, tree_b in zip(classes[:a], trees[:a]):  # classes of smaller reach
-            close = tree_a.sparse_distance_matrix(tree_b, r, output_type="ndarray")
-            found_1.append(members_a[close["i"]])
-            found_2.append(members_b[close["j"]])
-    return np.concatenate(found_1).astype(np.int64), np.concatenate(found_2).astype(np.int64)
+        chunks = 1
+        if len(members_a) > _CHUNK_BUCKETS:
+            chunks = -(-int(tree_a.count_neighbors(tree_a, r)) // (2 * _PAIR_BUDGET))
+        if chunks <= 1:
+            pairs = tree_a.query_pairs(r, output_type="ndarray")
+            yield members_a[pairs[:, 0]].astype(np.int64), members_a[pairs[:, 1]].astype(np.int64)
+            for members_b, tree_b in zip(classes[:a], trees[:a]):  # classes of smaller reach
+                close = tree_a.sparse_distance_matrix(tree_b, r, output_type="ndarray")
+                yield members_a[close["i"]].astype(np.int64), members_b[close["j"]].astype(np.int64)
+            continue
+        size = -(-len(members_a) // chunks)
+        for start in range(0, len(members_a), size):
+            part, rest = members_a[start:start + size], members_a[start:]
+            tree = cKDTree(centre[part])
+            # within the class: each unordered pair once (part index < rest index), as query_pairs
+            close = tree.sparse_distance_matrix(cKDTree(centre[rest]), r, output_type="ndarray")
+            once = close["i"] < close["j"]
+            yield part[close["i"][once]].astype(np.int64), rest[close["j"][once]].astype(np.int64)
+            for members_b, tree_b in zip(classes[:a], trees[:a]):
+                close = tree.sparse_distance_matrix(tree_b, r, output_type="ndarray")
+                yield part[close["i"]].astype(np.int64), members_b[close["j"]].astype(np.int64)
 
 
 def _colour_shift(colour: np.ndarray, pairs: np.ndarray, n: int) -> np.ndarray:

@@ -40,6 +40,7 @@ def consolidate_clusters(
     branch_reach_scale: float = 2.0,
     mls_reach_scale: float = 3.0,
     parameter_corrections: int = 3,
+    max_cell_points: int = 16,
 ) -> EdgeCurves:
     """One cubic B-spline per bifurcation-free part of every Shape cluster.
 
@@ -101,6 +102,14 @@ def consolidate_clusters(
     away from the points and stops short of the edge's ends.
     A cluster thinned to a single point gives a degenerate curve (4 equal control points).
 
+    **Density bound.** Our addition, for scale: a cluster's pooled points are first bounded to
+    ``max_cell_points`` per cube of side H (a grid anchored at the cluster's lowest corner):
+    in a fuller cube, that many are kept, evenly spaced in stroke order. Every later step
+    then sees a bounded density, so its cost grows with the cluster's extent instead of with
+    the square of the strokes drawn over it (tens of strokes over one edge made the MLS
+    neighbourhoods, the EMSTs and the junction tests quadratic in the stroke count). The
+    simulated dataset's densest cube holds exactly 16 points, so its curves are those without the bound.
+
     **Strokes and width.** Each curve gets the cluster's mean inkWidth. An unsplit cluster's
     curve lists all its strokes; for a split cluster a stroke is listed with the sub-cluster
     holding most of its (thinned) points (junction vertices not counted; ties: first
@@ -134,6 +143,8 @@ def consolidate_clusters(
         Radius, × H, of the ball the EMST traversal collecting neighbourhoods stays in, >= 1.
     parameter_corrections : int, default 3
         Rounds of parameter correction of each fit, >= 0 (0: chord-length parameters only).
+    max_cell_points : int, default 16
+        Most points of a cluster kept per cube of side H, >= 0 (0: no bound; see above).
 
     Returns
     -------
@@ -151,6 +162,8 @@ def consolidate_clusters(
     if isinstance(parameter_corrections, bool) or not isinstance(parameter_corrections, (int, np.integer)) \
             or parameter_corrections < 0:
         raise ValueError(f"expected integer parameter_corrections >= 0, got {parameter_corrections!r}")
+    if isinstance(max_cell_points, bool) or not isinstance(max_cell_points, (int, np.integer)) or max_cell_points < 0:
+        raise ValueError(f"expected integer max_cell_points >= 0, got {max_cell_points!r}")
     m = strokes.n_strokes
     if clusters.n_strokes != m:
         raise ValueError(f"expected clusters of the {m} strokes, got {clusters.n_strokes}")
@@ -171,10 +184,12 @@ def consolidate_clusters(
     cluster_rows, thickness, centres, members = [], np.zeros(len(points)), [], []
     for k in range(clusters.n_clusters):
         rows = np.flatnonzero(label[point_stroke] == k)
-        cluster_rows.append(rows)
         if rows.size == 0:
+            cluster_rows.append(rows)
             continue
         h = thickness_scale * float(width[label == k].mean())
+        rows = rows[_bounded_density(points[rows], h, max_cell_points)]
+        cluster_rows.append(rows)
         thickness[rows] = h
         p = points[rows]
         tree = emst(p, _graph_radius(p, emst_radius_scale * h))
@@ -247,6 +262,33 @@ def _graph_radius(p: np.ndarray, radius: float) -> float:
         return radius
     d, _ = cKDTree(p).query(p, k=2)
     return max(radius, 3.0 * float(np.median(d[:, 1])))
+
+
+def _bounded_density(p: np.ndarray, side: float, cap: int) -> np.ndarray:
+    """(k,) ascending indices of the points of *p* (n, 3) kept with at most *cap* per cube of *side*.
+
+    Cubes of a grid anchored at the points' minimum; in a cube of c > cap points, the ranks r
+    (in index order) with ``floor(r · cap / c) > floor((r − 1) · cap / c)`` are kept: exactly
+    *cap*, evenly spaced. All points when *cap* is 0 or no cube is fuller.
+    """
+    n = len(p)
+    if cap == 0 or n <= cap:
+        return np.arange(n)
+    cell = np.floor((p - p.min(axis=0)) / side).astype(np.int64)
+    dims = cell.max(axis=0) + 1
+    if float(np.prod(dims.astype(np.float64))) < 2.0**62:
+        code = np.ravel_multi_index(cell.T, dims)
+        _, inverse, counts = np.unique(code, return_inverse=True, return_counts=True)
+    else:  # a cluster spanning more than 2**20 cubes per axis
+        _, inverse, counts = np.unique(cell, axis=0, return_inverse=True, return_counts=True)
+    inverse = inverse.ravel()
+    if counts.max() <= cap:
+        return np.arange(n)
+    order = np.argsort(inverse, kind="stable")  # by cube, then index
+    occupancy = counts[inverse[order]]
+    rank = np.arange(n) - np.repeat(np.cumsum(counts) - counts, counts)
+    keep = (rank == 0) | (rank * cap // occupancy > (rank - 1) * cap // occupancy)
+    return np.sort(order[keep])
 
 
 def _piece_strokes(pieces, stroke_of_point: np.ndarray, member_strokes: np.ndarray) -> list[np.ndarray]:

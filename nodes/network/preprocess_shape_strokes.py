@@ -84,6 +84,12 @@ _ARC_SAMPLES_PER_POINT = 8
 #: then at most about tolerance / _END_WEIGHT. Free ends of a smoothing spline overshoot the
 #: stroke (a semicircle came out 3 % too long); pinned ones do not (0.1 %). Our choice.
 _END_WEIGHT = 10.0
+#: Most vertices the long-chord subdivision may produce for one piece: past it the chords are
+#: subdivided more coarsely (``max_chord`` grows to length / this), so memory stays bounded when
+#: the geometry is huge against the inkWidth (a sketch in millimetres read as metres, 1e7 m
+#: coordinates: 5e7 points, 2.5 GiB, for one 1e6 m chord at 2 cm ink). Far above what a real
+#: stroke needs (a 10 m stroke at 2 cm ink and max_chord 1: at most 500). Our choice.
+_MAX_DENSE_POINTS = 10_000
 #: FITPACK ier codes at or above this are errors (below: a usable spline, perhaps with a warning).
 _FITPACK_ERROR = 10
 
@@ -351,8 +357,10 @@ def _trim_hooks(p: np.ndarray, owner: np.ndarray, n: int, width: np.ndarray, hoo
 
 
 def _densify(vertices: np.ndarray, max_chord: float) -> np.ndarray:
-    """(k', 3) the vertices with evenly spaced points inserted on every chord longer than *max_chord*."""
+    """(k', 3) the vertices with evenly spaced points inserted on every chord longer than *max_chord*
+    (longer than the total length / :data:`_MAX_DENSE_POINTS` when that is longer)."""
     step = np.linalg.norm(np.diff(vertices, axis=0), axis=1)
+    max_chord = max(max_chord, float(step.sum()) / _MAX_DENSE_POINTS)
     parts = np.maximum(np.ceil(step / max_chord), 1).astype(np.int64)
     if np.all(parts == 1):
         return vertices

@@ -7,6 +7,8 @@ bounding box of all the sketch's vertices, unless the caller gives a width.
 """
 from __future__ import annotations
 
+import json
+import sys
 from dataclasses import dataclass
 from pathlib import PurePath
 from typing import Any
@@ -17,6 +19,17 @@ from s2s_graph.errors import InputError
 
 from .model import INK_WIDTH_RANGE, STROKE_FIELDS, VERTEX_FIELDS, Sketch
 
+#: Largest coordinate magnitude accepted, metres: georeferenced sketches (1e7 m) keep sub-micrometre
+#: resolution, and no distance, bounding box or squared length the stages compute can overflow.
+MAX_COORDINATE = 1e9
+#: Largest ratio of a sketch's bounding-box diagonal to its thinnest inkWidth: every stage samples,
+#: matches and thins in inkWidth units, so a sketch in millimetres read as metres (or scaled to
+#: 1e7 m with centimetre ink) would need billions of samples (a 5e6 m span at 1 cm ink: 17 GB in
+#: the Shape preprocessing and 3.9 TiB asked for by recover_topology). 1e4 is 100 m drawn with 1 cm
+#: ink, or 10 km at the 1 m default width of a large source without widths; a 2.4 m dataset sketch
+#: scaled to that ratio runs every stage in about 30 s, one scaled to 1e5 took minutes in
+#: recover_topology. Our choice.
+MAX_SPAN_WIDTHS = 1e4
 #: Fraction of the bounding-box diagonal used as the default ink width.
 _WIDTH_FRACTION = 0.01
 _WIDTH_RULE = "clip(0.01 * bounding-box diagonal, 0.01, 1.0) m"
@@ -42,6 +55,18 @@ def _default_width(positions: np.ndarray) -> float:
     return float(np.clip(_WIDTH_FRACTION * diagonal, *INK_WIDTH_RANGE))
 
 
+def _check_span(positions: np.ndarray, width: np.ndarray, *, name: str, sketch_id: str) -> None:
+    """The sketch spans at most :data:`MAX_SPAN_WIDTHS` times its thinnest inkWidth."""
+    if len(positions) == 0 or len(width) == 0:
+        return
+    diagonal = float(np.linalg.norm(positions.max(axis=0) - positions.min(axis=0)))
+    thinnest = float(np.min(width))
+    if diagonal > MAX_SPAN_WIDTHS * thinnest:
+        raise InputError(f"expected a sketch spanning at most {MAX_SPAN_WIDTHS:g} × its thinnest inkWidth "
+                         f"({thinnest:g} m), got a bounding-box diagonal of {diagonal:.6g} m (coordinates in metres?)",
+                         file=name or None, sketch=sketch_id, field="position")
+
+
 def _width_default(positions: np.ndarray, default_width: float | None, *, name: str) -> tuple[float, str]:
     """The width to fill in and how it was chosen (the given *default_width* or the rule)."""
     if default_width is None:
@@ -57,6 +82,18 @@ def _width_default(positions: np.ndarray, default_width: float | None, *, name: 
 def _sketch_id(name: str) -> str:
     """The sketch id of a source file: its name without directory and last suffix."""
     return PurePath(name).stem or "sketch"
+
+
+def _json_loads(data: bytes, **kwargs: Any) -> Any:
+    """``json.loads`` whose nesting-depth failure is a ``ValueError`` like any other invalid JSON.
+
+    Python's parser recurses once per nested list or object; a file nested deeper than the
+    interpreter's recursion limit would otherwise raise ``RecursionError``.
+    """
+    try:
+        return json.loads(data, **kwargs)
+    except RecursionError:
+        raise ValueError(f"nested deeper than the parser's limit (about {sys.getrecursionlimit()} levels)") from None
 
 
 def _describe(value: Any, limit: int = 60) -> str:
@@ -124,7 +161,8 @@ class _Stroke:
 
 
 def _polyline_problem(stroke: _Stroke, *, field: str, with_time: bool) -> tuple[str | None, str] | None:
-    """The (field, message) problem of *stroke*, or None: at least 2 finite (x, y, z) vertices."""
+    """The (field, message) problem of *stroke*, or None: at least 2 finite (x, y, z) vertices
+    within :data:`MAX_COORDINATE`."""
     if stroke.error is not None:
         return stroke.error
     try:
@@ -140,6 +178,10 @@ def _polyline_problem(stroke: _Stroke, *, field: str, with_time: bool) -> tuple[
     bad = np.flatnonzero(~np.isfinite(points).all(axis=1))
     if bad.size:
         return field, f"expected finite coordinates, got {points[bad[0]].tolist()} at vertex {int(bad[0])}"
+    far = np.flatnonzero((np.abs(points) > MAX_COORDINATE).any(axis=1))
+    if far.size:
+        return field, (f"expected coordinates within ±{MAX_COORDINATE:g} m, got {points[far[0]].tolist()} "
+                       f"at vertex {int(far[0])}")
     if with_time and not np.isfinite(stroke.creation_time):
         return "creation_time", f"expected a finite creation time, got {stroke.creation_time!r}"
     return None
@@ -157,7 +199,8 @@ def _polyline_sketch(
 ) -> Sketch:
     """A :class:`Sketch` of positions only (plus creation times when *with_time*).
 
-    Every stroke is checked (at least 2 finite vertices); a bad one raises
+    Every stroke is checked (at least 2 finite vertices within :data:`MAX_COORDINATE`), and the
+    sketch must span at most :data:`MAX_SPAN_WIDTHS` times its width; a bad stroke raises
     :class:`InputError`, or is skipped and listed in ``meta["skipped_strokes"]`` when
     *skip_invalid_strokes*; *points_field* is the source's name of the vertices in messages.
     ``ink_width`` is filled with the default width, recorded in
@@ -178,6 +221,7 @@ def _polyline_sketch(
     positions = np.concatenate(rows)
     offsets = np.concatenate([[0], np.cumsum([len(r) for r in rows])]).astype(np.int64)
     width, rule = _width_default(positions, default_width, name=name)
+    _check_span(positions, np.array([width]), name=name, sketch_id=_sketch_id(name))
     meta: dict[str, Any] = {
         "source_format": source_format,
         "file": name,

@@ -1,13 +1,12 @@
 """Import a sketch file of any supported format: s2s JSON, CASSIE history, ``.curves``, OBJ polylines."""
 from __future__ import annotations
 
-import json
 from pathlib import PurePath
 from typing import Any
 
 from s2s_graph.errors import InputError, close_matches
 
-from ._defaults import _describe
+from ._defaults import _describe, _json_loads
 from .model import Sketch
 from .read_cassie_history import read_cassie_history
 from .read_curves import read_curves
@@ -75,7 +74,7 @@ def _detect(data: bytes, name: str) -> str:
     if suffix in _SUFFIXES:
         return _SUFFIXES[suffix]
     try:
-        document: Any = json.loads(data)
+        document: Any = _json_loads(data)
     except (UnicodeDecodeError, ValueError) as exc:
         raise InputError(f"expected {_EXPECTED}, got content that is not JSON ({exc})", file=name or None) from exc
     if isinstance(document, dict) and document.get("format") == _FORMAT:

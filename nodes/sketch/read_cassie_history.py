@@ -1,13 +1,14 @@
 """Import a CASSIE ``sketch_history/*.json`` file (Yu et al., CHI 2021) as a :class:`Sketch`."""
 from __future__ import annotations
 
-import json
 from typing import Any
 
 from s2s_graph.errors import InputError
 
-from ._defaults import _describe, _polyline_sketch, _Stroke
+from ._defaults import _describe, _json_loads, _polyline_sketch, _Stroke
 from .model import Sketch
+
+_INT64 = (-(2**63), 2**63 - 1)
 
 
 def read_cassie_history(
@@ -34,8 +35,8 @@ def read_cassie_history(
         ``clip(0.01 * d, 0.01, 1.0)`` metres is used, ``d`` being the diagonal of the
         axis-aligned bounding box of all kept vertices.
     skip_invalid_strokes : bool
-        Drop strokes that fail their checks (fewer than 2 samples, non-finite or non-numeric
-        values, missing keys) and list them in ``meta["skipped_strokes"]`` as
+        Drop strokes that fail their checks (fewer than 2 samples, coordinates beyond 1e9 m,
+        non-finite or non-numeric values, missing keys) and list them in ``meta["skipped_strokes"]`` as
         ``{"index", "id", "reason"}`` (index in the file's list) instead of raising.
 
     Returns
@@ -55,7 +56,7 @@ def read_cassie_history(
         stroke left, duplicate stroke ids; the message names the file, stroke and field.
     """
     try:
-        document = json.loads(data)
+        document = _json_loads(data)
     except (UnicodeDecodeError, ValueError) as exc:
         raise InputError(f"expected a CASSIE sketch history (JSON), got invalid JSON: {exc}", file=name or None) from exc
     if not isinstance(document, list):
@@ -83,6 +84,8 @@ def _parse(index: int, item: Any, *, name: str) -> _Stroke | None:
     stroke_id = item.get("id")
     if not isinstance(stroke_id, int) or isinstance(stroke_id, bool):
         return _Stroke(index, None, None, error=("id", f"expected an integer id, got {_describe(stroke_id)}"))
+    if not _INT64[0] <= stroke_id <= _INT64[1]:
+        return _Stroke(index, None, None, error=("id", f"expected an id in the int64 range, got {stroke_id}"))
     for key in ("input_samples", "creation_time", "deletion_time"):
         if key not in item:
             return _Stroke(index, stroke_id, None, error=(key, f"expected key {key!r}, got keys {sorted(item)}"))

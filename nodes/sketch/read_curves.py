@@ -31,7 +31,7 @@ def read_curves(
         axis-aligned bounding box of all kept vertices.
     skip_invalid_strokes : bool
         Drop strokes that fail their checks (a bad ``v N`` header, a number of vertex lines
-        other than N, fewer than 2 vertices, a line that is not three finite numbers) and
+        other than N, fewer than 2 vertices, a line that is not three finite numbers, coordinates beyond 1e9 m) and
         list them in ``meta["skipped_strokes"]`` as ``{"index", "id", "reason"}`` instead of
         raising.
 
@@ -79,7 +79,7 @@ def read_curves(
 def _block(index: int, header: tuple[int, list[str]], body: list[tuple[int, str]]) -> _Stroke:
     """Stroke *index* from its ``v N`` header and the lines that follow it."""
     number, fields = header
-    if len(fields) != 2 or not fields[1].isdigit():
+    if len(fields) != 2 or not (fields[1].isascii() and fields[1].isdigit()):  # str.isdigit() accepts '²'
         return _Stroke(index, index, None, error=(
             "v", f"expected 'v N' with N a vertex count on line {number}, got {_describe(' '.join(fields))}"))
     expected = int(fields[1])

@@ -34,7 +34,7 @@ def read_obj_polylines(
         axis-aligned bounding box of all kept vertices.
     skip_invalid_strokes : bool
         Drop ``l`` elements that fail their checks (fewer than 2 vertices, an index that is
-        not an integer or out of range, non-finite coordinates) and list them in
+        not an integer or out of range, non-finite coordinates or beyond 1e9 m) and list them in
         ``meta["skipped_strokes"]`` as ``{"index", "id", "reason"}`` instead of raising.
 
     Returns

@@ -15,8 +15,8 @@ from jsonschema import Draft202012Validator
 from s2s_graph.artifacts import Ragged
 from s2s_graph.errors import InputError
 
-from ..tolerance import UNIT_NORM
-from ._defaults import _OPTIONAL_FIELDS, _check_kept, _describe, _triage, _width_default
+from ..tolerance import UNIT_NORM, ZERO_LENGTH
+from ._defaults import _OPTIONAL_FIELDS, MAX_COORDINATE, _check_kept, _check_span, _describe, _json_loads, _triage, _width_default
 from .model import BRUSHES, CANVAS_TYPES, INK_WIDTH_RANGE, STROKE_FIELDS, VERTEX_FIELDS, GroundTruth, Sketch
 
 _FORMAT = "s2s sketch v1"
@@ -82,6 +82,10 @@ _GT_RANGES = (
     ("stroke_face", "face_cycles", "face"),
 )
 _MAX_FLOAT = float(np.finfo(np.float64).max)
+#: Nesting levels any JSON value may have (the format's own structures need 6; free-form ``meta`` is
+#: stored as JSON attributes, whose encoders recurse per level).
+_MAX_DEPTH = 64
+_TOO_DEEP = object()
 #: A schema violation below some value: (relative path, keyword, keyword value, offending instance).
 _Violation = tuple[tuple[int, ...], str, Any, Any]
 _ROW_KEYWORDS = {"type", "minimum", "maximum", "items", "minItems", "maxItems", "description", "$ref"}
@@ -98,11 +102,16 @@ def read_s2s_json(
 
     The file is checked against ``sketch-v1.schema.json`` (JSON Schema draft 2020-12), then
     for what a schema cannot say: no NaN or infinite number anywhere (``NaN``/``Infinity``
-    literals are rejected), the per-vertex arrays of a stroke as long as its ``position``,
-    every optional field on all strokes or none, ``cameraViewRotation`` a unit quaternion
-    (within :data:`~nodes.tolerance.UNIT_NORM`), unique stroke ids, a ``present`` table (if
-    written) that agrees with the strokes, and ground-truth ids in range. Nothing partial is
-    returned: either every check passes or :class:`InputError` is raised.
+    literals are rejected), no string that is not valid Unicode (lone surrogates), no value
+    nested deeper than 64 levels, coordinates within ±1e9 m
+    (:data:`~nodes.sketch._defaults.MAX_COORDINATE`), the per-vertex arrays of a stroke as long
+    as its ``position``, every optional field on all strokes or none, ``cameraViewRotation`` a
+    unit quaternion (within :data:`~nodes.tolerance.UNIT_NORM`), ``canvasTransform`` invertible
+    (finite determinant of its 3 × 3 part above :data:`~nodes.tolerance.ZERO_LENGTH`), unique
+    stroke ids, a ``present`` table (if written) that agrees with the strokes, ground-truth ids
+    in range, and a sketch spanning at most 1e4 × its thinnest inkWidth
+    (:data:`~nodes.sketch._defaults.MAX_SPAN_WIDTHS`). Nothing partial is returned: either every
+    check passes or :class:`InputError` is raised.
 
     Parameters
     ----------
@@ -117,8 +126,8 @@ def read_s2s_json(
         widths.
     skip_invalid_strokes : bool
         Drop strokes that fail their own checks (fewer than 2 vertices, wrong types,
-        non-finite numbers, per-vertex arrays of different lengths, a non-unit quaternion,
-        an out-of-range value) and list them in ``meta["skipped_strokes"]`` as
+        non-finite numbers, coordinates beyond 1e9 m, per-vertex arrays of different lengths, a non-unit
+        quaternion, a singular canvas transform, an out-of-range value) and list them in ``meta["skipped_strokes"]`` as
         ``{"index", "id", "reason"}`` instead of raising for the first one. Problems of the
         whole file (mixed presence, duplicate ids, bad ground truth) still raise.
 
@@ -221,7 +230,7 @@ def _parse(data: bytes, *, name: str) -> dict[str, Any]:
         return result
 
     try:
-        document = json.loads(data, object_pairs_hook=no_duplicates)
+        document = _json_loads(data, object_pairs_hook=no_duplicates)
     except (UnicodeDecodeError, ValueError) as exc:
         raise InputError(f"expected a JSON document, got invalid JSON: {exc}", file=name or None) from exc
     if not isinstance(document, dict):
@@ -302,19 +311,43 @@ def _explain(path: tuple[Any, ...], kind: str, value: Any, instance: Any,
 
 
 def _non_finite(document: Any) -> list[tuple[tuple[Any, ...], str]]:
-    """Paths and messages of every NaN, infinity or out-of-float64-range number, in file order."""
+    """Paths and messages of every NaN, infinity or out-of-float64-range number, string that is not
+    valid Unicode (a lone surrogate such as ``"\\ud800"``) and value nested deeper than
+    :data:`_MAX_DEPTH`, in file order."""
     found: list[tuple[tuple[Any, ...], Any]] = []
     _scan(document, (), found)
-    return [
-        (path, f"expected a finite number{_where(path[2:] if _stroke_of(path) is not None else path)}, "
-               f"got {_describe(value)}")
-        for path, value in found
-    ]
+    problems = []
+    for path, value in found:
+        where = _where(path[2:] if _stroke_of(path) is not None else path)
+        if value is _TOO_DEEP:
+            problems.append((path, f"expected JSON nested at most {_MAX_DEPTH} levels deep, got deeper nesting"))
+        elif isinstance(value, str):
+            problems.append((path, f"expected valid Unicode text{where}, got a lone surrogate in {_describe(value)}"))
+        else:
+            problems.append((path, f"expected a finite number{where}, got {_describe(value)}"))
+    return problems
+
+
+def _valid_text(text: str) -> bool:
+    if text.isascii():
+        return True
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        return False
+    return True
 
 
 def _scan(value: Any, path: tuple[Any, ...], found: list[tuple[tuple[Any, ...], Any]]) -> None:
-    """Append (path, number) of each non-finite number below *value* (paths built only for containers)."""
-    items = value.items() if type(value) is dict else enumerate(value) if type(value) is list else ()
+    """Append (path, value) of each non-finite number, invalid string and too deep container below
+    *value* (paths built only for containers)."""
+    if type(value) is dict:
+        items: Any = value.items()
+        for key in value:
+            if not _valid_text(key):
+                found.append(((*path, key), key))
+    else:
+        items = enumerate(value) if type(value) is list else ()
     for key, item in items:
         kind = type(item)
         if kind is float:
@@ -323,8 +356,14 @@ def _scan(value: Any, path: tuple[Any, ...], found: list[tuple[tuple[Any, ...], 
         elif kind is int:
             if abs(item) > _MAX_FLOAT:
                 found.append(((*path, key), item))
+        elif kind is str:
+            if not _valid_text(item):
+                found.append(((*path, key), item))
         elif kind is list or kind is dict:
-            _scan(item, (*path, key), found)
+            if len(path) >= _MAX_DEPTH:
+                found.append(((*path, key), _TOO_DEEP))
+            else:
+                _scan(item, (*path, key), found)
 
 
 def _id_of(stroke: Any) -> int | None:
@@ -337,13 +376,23 @@ def _stroke_problem(stroke: dict[str, Any]) -> tuple[str, str] | None:
     """What a schema-valid stroke with finite numbers can still get wrong."""
     vertices = stroke["vertices"]
     count = len(vertices["position"])
+    far = np.flatnonzero((np.abs(np.asarray(vertices["position"], dtype=np.float64)) > MAX_COORDINATE).any(axis=1))
+    if far.size:
+        return "position", (f"expected coordinates within ±{MAX_COORDINATE:g} m at [{int(far[0])}], "
+                            f"got {vertices['position'][far[0]]}")
     for field in _VERTEX_SPECS:
         if field in vertices and len(vertices[field]) != count:
             return field, f"expected {count} values (one per position), got {len(vertices[field])}"
     if "cameraViewRotation" in stroke:
-        norm = math.sqrt(sum(q * q for q in stroke["cameraViewRotation"]))
+        norm = math.hypot(*map(float, stroke["cameraViewRotation"]))  # no overflow for huge (integer) values
         if abs(norm - 1.0) > UNIT_NORM:
             return "cameraViewRotation", f"expected a unit quaternion (norm 1 ± {UNIT_NORM}), got norm {norm!r}"
+    if "canvasTransform" in stroke:
+        with np.errstate(all="ignore"):
+            det = float(np.linalg.det(np.asarray(stroke["canvasTransform"], dtype=np.float64)[:3, :3]))
+        if not (math.isfinite(det) and abs(det) > ZERO_LENGTH):  # the canvas features invert it
+            return "canvasTransform", (f"expected an invertible canvas transform (finite |det| of its 3x3 part "
+                                       f"> {ZERO_LENGTH:g}), got det {det!r}")
     return None
 
 
@@ -408,6 +457,7 @@ def _build(document: dict[str, Any], kept: list[int], present: dict[str, bool], 
             width, meta["ink_width_rule"] = _width_default(positions, default_width, name=name)
             meta["ink_width_default"] = width
         arrays["ink_width"] = np.full(len(strokes), width, dtype=np.float64)
+    _check_span(positions, arrays["ink_width"], name=name, sketch_id=document["id"])
     if skipped is not None:
         meta["skipped_strokes"] = skipped
     ground_truth = (

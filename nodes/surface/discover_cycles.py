@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import networkx as nx
 import numpy as np
+from scipy.spatial import cKDTree
 
 from nodes.network.curve_network import CurveNetwork
 from nodes.sketch.model import Sketch
@@ -151,6 +152,10 @@ def discover_cycles(
     polylines = curve_polylines(network, spacing=spacing, max_segments=max_segments) if network.n_curves else []
     samples = np.concatenate(polylines) if polylines else np.zeros((0, 3))
     sample_curve = np.repeat(np.arange(len(polylines)), [len(p) for p in polylines])
+    per_curve = np.maximum(np.bincount(sample_curve, minlength=len(polylines)), 1)
+    # the samples in a cluster's box come from a Chebyshev ball query (a superset, then the exact
+    # box test), not a scan of every sample per cluster (quadratic in the sketch's size)
+    sample_tree = cKDTree(samples) if len(samples) else None
     cycles: list[tuple[np.ndarray, np.ndarray]] = []
     cycle_ids: dict[frozenset[int], int] = {}
     faces: list[tuple[int, list[int], int, float]] = []  # (outer cycle, hole cycles, cluster, cost)
@@ -180,9 +185,10 @@ def discover_cycles(
         for with_links in (False, True) if link_scale > 0 else (False,):
             for growth in range(box_growth + 1):
                 half = 0.5 * (hi - lo) * bbox_scale ** (growth + 1) + box_margin * width
-                inside = np.all(np.abs(samples - 0.5 * (lo + hi)) <= half, axis=1)
-                share = np.bincount(sample_curve[inside], minlength=len(polylines)) / np.maximum(
-                    np.bincount(sample_curve, minlength=len(polylines)), 1)
+                near = np.zeros(0, np.int64) if sample_tree is None else np.asarray(sample_tree.query_ball_point(
+                    0.5 * (lo + hi), float(half.max()) * (1.0 + 1e-9), p=np.inf), dtype=np.int64)
+                near = near[np.all(np.abs(samples[near] - 0.5 * (lo + hi)) <= half, axis=1)]
+                share = np.bincount(sample_curve[near], minlength=len(polylines)) / per_curve
                 keep = share >= inside_fraction
                 ends, lines = network.curve_nodes, polylines
                 if with_links:

@@ -20,14 +20,15 @@ CASSIE = Path(__file__).resolve().parents[2].parent / "shared" / "datasets" / "c
 
 
 #: Outputs left out of the session build: the point-cloud baselines (minutes of open3d on 47
-#: sketches); `test_baselines.py` runs them on two sketches.
+#: sketches) and the evaluation report that needs them; `test_baselines.py` runs the baselines on
+#: two sketches, `test_evaluate.py` the report on six.
 BASELINE_OUTPUTS = ("point_cloud", "poisson", "ball_pivoting", "alpha_shape", "poisson_evaluation",
-                    "ball_pivoting_evaluation", "alpha_shape_evaluation", "baseline_scores")
+                    "ball_pivoting_evaluation", "alpha_shape_evaluation", "baseline_scores", "evaluation")
 
 
 @pytest.fixture(scope="session")
 def built(tmp_path_factory):
-    """All 47 sketches and every dataset-level artifact but the baselines (small grids), in one store."""
+    """All 47 sketches and every dataset-level artifact but the baselines and the evaluation report (small grids)."""
     store = Store(str(tmp_path_factory.mktemp("dataset") / "store"))
     job = dataset_job()
     targets = [o for n in job.pipeline.nodes.values() for o in n.outputs if o not in BASELINE_OUTPUTS]

@@ -148,9 +148,12 @@ def test_dataset_cli_stats_export_preview_synth(built, tmp_path, capsys):
     assert table["sum"] == {"sketches": 47, "strokes": 4284, "shape": 2428, "scribble": 1753, "noise": 103}
     assert {"id", "mode", "archetype", "strokes", "shape", "scribble", "noise", "scale"} <= set(table["sketches"][0])
     out = tmp_path / "export"
-    assert main(["dataset", "export", "--store", store.url, "--scheduler", "sync", str(out)]) == 0
+    # three sketches: writing all 47 takes a minute (each file is read back and schema-checked)
+    assert main(["dataset", "export", "--store", store.url, "--scheduler", "sync", str(out),
+                 "--only", "P02_03,E01_01", "--only", "P09_04"]) == 0
     files = sorted(out.glob("*.json"))
-    assert len(files) == 47
+    assert [f.stem for f in files] == ["E01_01", "P02_03", "P09_04"]
+    assert main(["dataset", "export", "--store", store.url, str(out), "--only", "P99_99"]) == 2
     sk = read_s2s_json(files[0].read_bytes(), name=files[0].name)
     assert sk.ground_truth is not None and sk.n_strokes == next(r["strokes"] for r in table["sketches"] if r["id"] == files[0].stem)
     png = tmp_path / "p.png"

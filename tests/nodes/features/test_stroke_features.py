@@ -307,6 +307,24 @@ def test_colour_shift_matches_brute_force(radius):
     assert stroke_features(sketch, colour_radius=radius).column("ColorShift") == pytest.approx(expected, abs=1e-12)
 
 
+@pytest.mark.parametrize("radius", [0.5, 2.5, 8.0])
+def test_chunked_neighbour_search_gives_the_same_table(monkeypatch, radius):
+    """The centre-pair search in chunks (many overlapping strokes) is exact: forced on a small sketch."""
+    import nodes.features.stroke_features as module
+
+    rng = np.random.default_rng(4)
+    steps = [rng.normal(scale=0.01, size=(int(rng.integers(2, 300)), 3)) for _ in range(30)]
+    strokes = [rng.uniform(-0.5, 0.5, 3) + np.cumsum(s, axis=0) for s in steps]
+    widths = rng.choice([0.01, 0.02, 0.05, 0.2], size=30)
+    sketch = make_sketch(strokes, widths=widths, colours=rng.uniform(0, 1, (30, 3)))
+    whole = stroke_features(sketch, colour_radius=radius).values
+    monkeypatch.setattr(module, "_CHUNK_BUCKETS", 5)
+    monkeypatch.setattr(module, "_PAIR_BUDGET", 50)
+    assert np.array_equal(stroke_features(sketch, colour_radius=radius).values, whole, equal_nan=True)
+    assert stroke_features(sketch, colour_radius=radius).column("ColorShift") == pytest.approx(
+        _brute_force_colour_shift(sketch, radius), abs=1e-12)
+
+
 # --------------------------------------------------------------------------- Order
 
 

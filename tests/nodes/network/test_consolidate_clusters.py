@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from scipy.interpolate import BSpline
+from scipy.spatial import cKDTree
 
 from nodes.network.consolidate_clusters import consolidate_clusters
 from nodes.network.edge_curves import EdgeCurves
@@ -248,6 +249,8 @@ def test_deterministic_and_inputs_untouched():
         ({"mls_reach_scale": 0.5}, r"expected mls_reach_scale >= 1, got 0.5"),
         ({"parameter_corrections": -1}, r"expected integer parameter_corrections >= 0, got -1"),
         ({"parameter_corrections": 1.5}, r"expected integer parameter_corrections >= 0, got 1.5"),
+        ({"max_cell_points": -1}, r"expected integer max_cell_points >= 0, got -1"),
+        ({"max_cell_points": 2.5}, r"expected integer max_cell_points >= 0, got 2.5"),
     ],
 )
 def test_invalid_parameters(kwargs, match):
@@ -307,3 +310,25 @@ def test_strands_left_apart_by_thinning_give_one_curve_along_the_whole_edge(gap)
     length = np.linalg.norm(np.diff(curve, axis=0), axis=1).sum()
     assert length == pytest.approx(1.0, abs=0.01)
     assert np.abs(curve[:, 1]).max() < gap + 0.5 * W
+
+
+def test_density_bound_keeps_the_curve_of_a_heavily_over_sketched_edge():
+    """Thirty strokes over one edge: the bounded cloud gives the same single curve as the full one."""
+    rng = np.random.default_rng(3)
+    lines = [_jittered(_line([0, y, 0], [0.2, y, 0], 80), rng, 0.05 * W) for y in rng.uniform(-0.3 * W, 0.3 * W, 30)]
+    strokes = make_strokes(lines)
+    clusters = make_clusters(strokes, [0] * 30)
+    bounded = consolidate_clusters(strokes, clusters, max_cell_points=8)
+    full = consolidate_clusters(strokes, clusters, max_cell_points=0)
+    assert bounded.n_curves == full.n_curves == 1
+    assert bounded.strokes[0].tolist() == full.strokes[0].tolist()
+    assert len(bounded.points[0]) < len(full.points[0])  # the bound did drop points
+    assert _off_x_axis(_sample(bounded, 0)).max() < 0.3 * W
+    assert cKDTree(_sample(full, 0)).query(_sample(bounded, 0))[0].max() < 0.3 * W  # the same curve
+
+
+def test_density_bound_is_a_no_op_below_it():
+    strokes, clusters = _over_sketched()
+    a, b = consolidate_clusters(strokes, clusters), consolidate_clusters(strokes, clusters, max_cell_points=0)
+    assert np.array_equal(a.control_points.values, b.control_points.values)
+    assert np.array_equal(a.points.values, b.points.values)

@@ -36,6 +36,7 @@ from typing import Any
 
 from s2s_graph.errors import S2SError
 from s2s_graph.executor import Scheduler, run
+from s2s_graph.records import output_hash
 from s2s_graph.store import Store
 
 from .cli_dataset import DEFAULT_NAME, _overrides, _scheduler, _variant, dataset_job
@@ -88,13 +89,9 @@ def dataset_inputs(args: argparse.Namespace, tmp: str) -> tuple[Store, dict[str,
             overrides.setdefault(name, {}).update(params)
     record = run(dataset_job(), store, overrides, scheduler=_scheduler(args), progress=False,
                  targets=("classifier", "counts"))
-    if _output(record, "*", "classifier") is None:
+    if output_hash(record, "*", "classifier") is None:
         raise S2SError(f"the dataset's classifier could not be trained in {store.url}")
     return store, record
-
-
-def _output(record: dict[str, Any], item: str, name: str) -> str | None:
-    return next((e["outputs"][name] for e in record["executions"] if e["item"] == item and name in e["outputs"]), None)
 
 
 def copy_artifacts(source: Store, target: Store, hashes: list[str]) -> None:
@@ -163,7 +160,7 @@ def bench_scaling(args: argparse.Namespace) -> dict[str, Any]:
     rows = []
     with tempfile.TemporaryDirectory(prefix="s2s-bench-scaling-") as tmp:
         source, record = dataset_inputs(args, tmp)
-        classifier = _output(record, "*", "classifier")
+        classifier = output_hash(record, "*", "classifier")
         for n in sizes:
             sketch = os.path.join(tmp, f"synth_{args.archetype}_{n}_{args.layout}.json")
             made = _child(["synth", args.archetype, str(n), str(args.seed), sketch, args.layout])
@@ -203,7 +200,7 @@ def _reconstruct_cold(source: Store, record: dict[str, Any], sketches: dict[str,
     """``reconstruct-dataset`` over *sketches* into a fresh store at *path*: the store, its record, seconds."""
     from .reconstruct import reconstruct_dataset_job
 
-    classifier = _output(record, "*", "classifier")
+    classifier = output_hash(record, "*", "classifier")
     store = Store(path)
     copy_artifacts(source, store, [classifier, *sketches.values()])
     job = reconstruct_dataset_job()
@@ -238,7 +235,7 @@ def bench_dataset_parallel(args: argparse.Namespace) -> dict[str, Any]:
                        "outputs_digest": outputs_digest(recon)}
     one, many = runs[1], runs[workers]
     return {"sketches": len(sketches), "job": "reconstruct-dataset (stages + exports + thumbnail)",
-            "cores": os.cpu_count(), "classifier": {"store": source.url, "hash": _output(record, "*", "classifier")},
+            "cores": os.cpu_count(), "classifier": {"store": source.url, "hash": output_hash(record, "*", "classifier")},
             "workers_1_s": one["seconds"], f"workers_{workers}_s": many["seconds"],
             "speedup": round(one["seconds"] / many["seconds"], 2) if many["seconds"] > 0 else None,
             "same_results": one["outputs_digest"] == many["outputs_digest"], "runs": {str(k): v for k, v in runs.items()},
@@ -261,7 +258,7 @@ def bench_paper_runtimes(args: argparse.Namespace) -> dict[str, Any]:
         seconds = compute_seconds(store, recon, {n for nodes in PAPER_STAGES.values() for n in nodes})
         rows = {}
         for item in sketches:
-            counts = source.load(_output(record, item, "counts"))
+            counts = source.load(output_hash(record, item, "counts"))
             rows[item] = {"scale": counts["scale"], "strokes": counts["strokes"],
                           "seconds": stage_seconds(seconds, item)}
     table = paper_runtime_table(rows)

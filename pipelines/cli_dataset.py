@@ -12,6 +12,7 @@ from typing import Any
 
 from s2s_graph.errors import S2SError
 from s2s_graph.executor import Scheduler, run
+from s2s_graph.records import output_hash
 from s2s_graph.store import Store
 
 
@@ -21,8 +22,6 @@ def dataset_job():  # imported late: the simulator's imports are slow and most c
     return job()
 
 DEFAULT_NAME = "mrsketch47"
-#: Share of Shape / Scribble strokes in a synthetic sketch (the dataset's overall split).
-SYNTH_SPLIT = (2428 / 4284, 1753 / 4284)
 
 
 def _variant(store: Store, name: str) -> dict[str, Any]:
@@ -62,9 +61,9 @@ def _run_variant(args: argparse.Namespace, variant: dict[str, Any], *, progress:
 
 
 def _artifact(store: Store, record: dict, item: str, name: str) -> Any:
-    for e in record["executions"]:
-        if e["item"] == item and name in e["outputs"]:
-            return store.load(e["outputs"][name])
+    content_hash = output_hash(record, item, name)
+    if content_hash is not None:
+        return store.load(content_hash)
     failed = [e for e in record["executions"] if e["item"] == item and e["status"] == "failed"]
     raise S2SError(f"no '{name}' for {item}: {failed[0]['error'] if failed else 'unknown sketch id'}")
 
@@ -132,30 +131,6 @@ def cmd_preview(args: argparse.Namespace) -> int:
         fh.write(png)
     print(f"s2s: wrote {args.output}", file=sys.stderr)
     return 0
-
-
-def synth_spec(archetype: str, strokes: int, *, seed: int, scale: float | None = None) -> dict[str, Any]:
-    """A simulator spec of about *strokes* strokes, the complexity chosen to fit the Shape count."""
-    import numpy as np
-
-    from nodes.simulate.archetypes import ARCHETYPES, MAX_COMPLEXITY
-
-    if archetype not in ARCHETYPES:
-        raise S2SError(f"expected an archetype in {sorted(ARCHETYPES)}, got {archetype!r}")
-    if not 3 <= strokes <= 10_000:
-        raise S2SError(f"expected 3 <= strokes <= 10000, got {strokes}")
-    shape = max(int(round(strokes * SYNTH_SPLIT[0])), 1)
-    scribble = int(round(strokes * SYNTH_SPLIT[1]))
-    noise = strokes - shape - scribble
-    scale = scale or 6.0 * max(1.0, (strokes / 100) ** 0.5)
-    complexity = 1
-    for c in range(1, MAX_COMPLEXITY[archetype] + 1):
-        bp = ARCHETYPES[archetype](np.random.default_rng(seed), scale=scale, complexity=c)
-        if len(bp.edges) * 1.5 > shape:
-            break
-        complexity = c
-    return {"id": f"synth_{archetype}_{strokes}", "participant": "S01", "mode": "synthetic", "archetype": archetype,
-            "complexity": complexity, "scale": scale, "shape": shape, "scribble": scribble, "noise": noise}
 
 
 def cmd_synth(args: argparse.Namespace) -> int:

@@ -14,6 +14,8 @@ import numpy as np
 
 from s2s_graph.errors import S2SError
 
+#: Share of Shape / Scribble strokes in a synthetic sketch (the dataset's overall split).
+SYNTH_SPLIT = (2428 / 4284, 1753 / 4284)
 #: Strokes per tile of a ``tiled`` sketch: about the size at which the archetypes reach their
 #: largest complexity (``synth_spec`` adds strokes to the same edges beyond it).
 TILE_STROKES = 400
@@ -26,11 +28,31 @@ def tile_counts(strokes: int) -> list[int]:
     return [strokes // tiles + (t < strokes % tiles) for t in range(tiles)]
 
 
+def synth_spec(archetype: str, strokes: int, *, seed: int, scale: float | None = None) -> dict[str, Any]:
+    """A simulator spec of about *strokes* strokes, the complexity chosen to fit the Shape count."""
+    from nodes.simulate.archetypes import ARCHETYPES, MAX_COMPLEXITY
+
+    if archetype not in ARCHETYPES:
+        raise S2SError(f"expected an archetype in {sorted(ARCHETYPES)}, got {archetype!r}")
+    if not 3 <= strokes <= 10_000:
+        raise S2SError(f"expected 3 <= strokes <= 10000, got {strokes}")
+    shape = max(int(round(strokes * SYNTH_SPLIT[0])), 1)
+    scribble = int(round(strokes * SYNTH_SPLIT[1]))
+    noise = strokes - shape - scribble
+    scale = scale or 6.0 * max(1.0, (strokes / 100) ** 0.5)
+    complexity = 1
+    for c in range(1, MAX_COMPLEXITY[archetype] + 1):
+        bp = ARCHETYPES[archetype](np.random.default_rng(seed), scale=scale, complexity=c)
+        if len(bp.edges) * 1.5 > shape:
+            break
+        complexity = c
+    return {"id": f"synth_{archetype}_{strokes}", "participant": "S01", "mode": "synthetic", "archetype": archetype,
+            "complexity": complexity, "scale": scale, "shape": shape, "scribble": scribble, "noise": noise}
+
+
 def _one(archetype: str, strokes: int, seed: int, scale: float | None, noise_scale: float) -> dict[str, Any]:
     from nodes.simulate.simulate_sketch import simulate_sketch
     from nodes.sketch.write_s2s_json import write_s2s_json
-
-    from .cli_dataset import synth_spec
 
     spec = synth_spec(archetype, strokes, seed=seed, scale=scale)
     document = json.loads(write_s2s_json(simulate_sketch(spec, seed=seed, noise_scale=noise_scale)))

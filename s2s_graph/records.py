@@ -61,6 +61,12 @@ def failure_lines(refs: Iterable[Ref]) -> list[str]:
     return lines
 
 
+def output_hash(record: Mapping[str, Any], item: str, name: str) -> str | None:
+    """Content hash of output *name* of *item* in run *record* (None when the run did not make it)."""
+    return next((e["outputs"][name] for e in record["executions"] if e["item"] == item and name in e["outputs"]),
+                None)
+
+
 def previous_executions(records: Iterable[Mapping[str, Any]]) -> dict[tuple[str, str], dict[str, Any]]:
     """Latest recorded execution per (item, node), from records given newest first."""
     latest: dict[tuple[str, str], dict[str, Any]] = {}

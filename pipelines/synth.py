@@ -55,7 +55,12 @@ def _one(archetype: str, strokes: int, seed: int, scale: float | None, noise_sca
     from nodes.sketch.write_s2s_json import write_s2s_json
 
     spec = synth_spec(archetype, strokes, seed=seed, scale=scale)
-    document = json.loads(write_s2s_json(simulate_sketch(spec, seed=seed, noise_scale=noise_scale)))
+    try:
+        sketch = simulate_sketch(spec, seed=seed, noise_scale=noise_scale)
+    except ValueError as exc:  # the simulator gives up on a few (archetype, count, seed) draws
+        raise S2SError(f"expected a drawable synthetic sketch, got {exc} ({archetype}, {strokes} strokes, "
+                       f"seed {seed}); try another --seed") from exc
+    document = json.loads(write_s2s_json(sketch))
     return {**document, "complexity": spec["complexity"]}
 
 

@@ -60,3 +60,9 @@ def test_tiles_are_shifted_renumbered_and_drawn_one_after_the_other():
     second = both["strokes"][1]
     assert second["vertices"]["position"][0][0] == pytest.approx(1.25) and second["vertices"]["timestamp"][0] == 1.5
     assert second["canvasTransform"][0][3] == pytest.approx(3.25) and second["canvasID"] == 1000
+
+
+def test_a_draw_the_simulator_gives_up_on_is_a_clear_error():
+    # box / 300 strokes / seed 2: the simulator cannot place one stroke on its canvas in 5 attempts
+    with pytest.raises(S2SError, match=r"expected a drawable synthetic sketch, got .*seed 2\); try another --seed"):
+        synth_document("box", 300, seed=2)

@@ -12,6 +12,7 @@ from s2s_graph.pipeline import Job
 JOBS: dict[str, str] = {
     "dataset": "pipelines.dataset:dataset_job",
     "cassie": "pipelines.cassie:cassie_job",
+    "calibrate": "pipelines.calibrate:calibrate_job",
     "reconstruct": "pipelines.reconstruct:reconstruct_job",
     "reconstruct-dataset": "pipelines.reconstruct:reconstruct_dataset_job",
     "toy": "pipelines.toy:toy_job",

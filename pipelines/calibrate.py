@@ -46,7 +46,7 @@ def calibrate_items(*, sketches: dict | None = None, directory: str = str(TUNING
         Sketch id -> content hash of its ``Sketch`` artifact in the run's store (the dataset job's
         ``sketch`` outputs); ``s2s dataset calibrate`` sets it.
     directory : str
-        A CASSIE folder with ``sketch_history/`` and ``sketch_graph/``.
+        A CASSIE folder with ``sketch_history/`` and ``sketch_graph/``; empty for none.
     only_real : tuple of str
         File stems of the real sketches to keep (all when empty).
     """
@@ -54,7 +54,7 @@ def calibrate_items(*, sketches: dict | None = None, directory: str = str(TUNING
     for item, content in sorted((sketches or {}).items()):
         items[str(item)] = {"stored_sketch": Stored(str(content)), "sketch_file": Value(None),
                             "sketch_name": Value(str(item)), "graph_file": Value(None)}
-    for history, graph in real_files(directory):
+    for history, graph in real_files(directory) if directory else []:
         if only_real and history.stem not in only_real:
             continue
         items[history.stem] = {"stored_sketch": Value(None), "sketch_file": File(str(history)),

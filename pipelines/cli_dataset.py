@@ -181,6 +181,9 @@ def add_dataset_command(sub: Any, common: Callable[..., None]) -> None:
                         "dense: one simulated sketch (beyond ~400 strokes it over-sketches the same edges)")
     p.add_argument("-o", "--output", required=True)
     p.set_defaults(func=cmd_synth)
+    from .cli_calibrate import add_calibrate_command
+
+    add_calibrate_command(dsub, common)
 
 
 def bench_dataset(args: argparse.Namespace) -> dict[str, Any]:

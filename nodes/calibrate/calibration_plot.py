@@ -21,6 +21,7 @@ def calibration_plot(statistics: Mapping[str, StrokeStatistics], *, dpi: int = 9
     statistics : mapping of str to StrokeStatistics
         Item id -> one sketch's statistics (simulated: ground-truth source; real: any other).
     dpi : int, default 90
+        Resolution of the PNG.
 
     Returns
     -------

@@ -16,6 +16,10 @@ from s2s_graph.artifacts import Ragged
 from .intended_curves import CASSIE_GRAPH, IntendedCurves
 from .polylines import arc_length, orient_like
 
+#: A segment shorter than this many tolerances lies "along" anything near its nodes, so it never
+#: joins another curve by coinciding (it would chain the curves meeting there into one).
+_SHORTEST = 3.0
+
 
 def cassie_intended_curves(
     sketch: Sketch,
@@ -182,7 +186,8 @@ def _groups(dense: list[np.ndarray], lengths: np.ndarray, segment_nodes: np.ndar
             near[np.unique(owner[hits])] += 1
         for b in np.flatnonzero(near >= share * len(samples)):
             # a lies along b: the shorter of two coinciding segments (ties: both ways, same pair)
-            if b != a and segment_stroke[b] != segment_stroke[a] and lengths[a] <= lengths[b]:
+            if (b != a and segment_stroke[b] != segment_stroke[a] and lengths[a] <= lengths[b]
+                    and lengths[a] >= _SHORTEST * tolerance):
                 pairs.append((a, int(b)))
     pairs += _continuations(dense, segment_nodes, angle)
     n = len(dense)

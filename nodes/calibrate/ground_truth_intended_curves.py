@@ -17,8 +17,8 @@ def ground_truth_intended_curves(sketch: Sketch) -> IntendedCurves:
     (``ground_truth.stroke_edges``, consecutive), oriented the way it was drawn. Junctions are
     the GT vertices where at least two edges meet (a vertex of one edge is a free end or the
     seam of a closed edge, where nothing meets). A stroke's coverage of an edge is the span of
-    arc its vertices project onto, over the edge's length (the stroke's vertices assigned to the
-    nearest of its edges), so an edge drawn in two halves gets two coverages of about 0.5.
+    arc its vertices project onto, over the edge's length (each vertex assigned to the nearest of
+    its edges, to both at a corner), so an edge drawn in two halves gets two coverages of about 0.5.
     Scribble and Noise strokes draw no curve: their rows are empty.
 
     Parameters
@@ -101,11 +101,11 @@ def _chain(edges: list[np.ndarray], edge_vertices: np.ndarray, chain: list[int])
 def _coverage(stroke: np.ndarray, edges: list[np.ndarray]) -> np.ndarray:
     """Per edge of the stroke, the arc span of the stroke vertices nearest to it, over its length."""
     projected = [project_onto_polyline(stroke, e) for e in edges]
-    nearest = np.argmin(np.array([d for d, _ in projected]), axis=0)
+    nearest = np.min(np.array([d for d, _ in projected]), axis=0)
     out = np.zeros(len(edges))
-    for k, (e, (_, arc)) in enumerate(zip(edges, projected)):
+    for k, (e, (distance, arc)) in enumerate(zip(edges, projected)):
         length = arc_length(e)[-1]
-        mine = arc[nearest == k]
+        mine = arc[np.isclose(distance, nearest, rtol=1e-9, atol=1e-12)]  # a vertex at a corner counts for both edges
         if len(mine) and length > 0:
             out[k] = min((mine.max() - mine.min()) / length, 1.0)
     return out

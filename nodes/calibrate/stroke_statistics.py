@@ -105,7 +105,7 @@ def stroke_statistics(
     reach: float = 0.25,
     hook_window: float = 0.1,
     hook_angle: float = np.pi / 2,
-    hook_min_chord: float = 0.02,
+    hook_min_chord: float = 0.01,
     junction_snap: float = 1e-3,
 ) -> StrokeStatistics:
     """Measure every stroke that draws an intended curve, with scale-free ratios only.
@@ -144,8 +144,10 @@ def stroke_statistics(
         Longest hook and length of the body chord, × stroke length, in (0, 0.5).
     hook_angle : float, default π/2, radians
         Turn above which an end piece is a hook, in (0, π).
-    hook_min_chord : float, default 0.02
-        Shortest hook chord, × stroke length, in [0, hook_window).
+    hook_min_chord : float, default 0.01
+        Shortest hook chord, × stroke length, in [0, hook_window): long enough that hand
+        tremor on a short stroke is no hook, short enough that a hook of half an ink width
+        still counts on a stroke fifty ink widths long.
     junction_snap : float, default 1e-3
         Distance under which a junction is at the path's end, × diagonal (> 0).
 

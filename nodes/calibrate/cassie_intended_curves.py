@@ -216,7 +216,8 @@ def _continuations(dense: list[np.ndarray], segment_nodes: np.ndarray, angle: fl
 
 
 def _union_length(dense: list[np.ndarray], lengths: np.ndarray, members: np.ndarray, tolerance: float) -> float:
-    """Length of the union of *members* (longest first): each adds its share farther than *tolerance* from those before."""
+    """Length of the union of *members* (longest first): each adds its share farther than *tolerance*
+    from those before it."""
     total = float(lengths[members[0]])
     for k in range(1, len(members)):
         before = cKDTree(np.vstack([dense[m] for m in members[:k]]))

@@ -34,7 +34,8 @@ def test_simulated_sketches_are_measured_from_the_store(simulated):
     record = run(calibrate_job(), store, {"items": {"sketches": sketches, "directory": ""}},
                  scheduler=Scheduler("sync"), progress=False)
     assert record["summary"]["failed"] == 0
-    table = store.load(next(e["outputs"]["calibration"] for e in record["executions"] if e["node"] == "compare_statistics"))
+    table = store.load(next(e["outputs"]["calibration"] for e in record["executions"]
+                            if e["node"] == "compare_statistics"))
     assert table["deviation_mean"]["simulated"]["n"] > 50 and table["deviation_mean"]["real"]["n"] == 0
     assert table["overshoot_share"]["simulated"]["n"] == 2  # one per sketch
     assert 0 < table["deviation_mean"]["simulated"]["median"] < 0.05

@@ -10,7 +10,8 @@ from s2s_graph.artifacts import Ragged
 
 
 def intended(paths: Sequence[np.ndarray], *, junctions: Sequence[Sequence[float]] = (), diagonal: float = 2.0,
-             stroke_junctions: Sequence[Sequence[int]] | None = None, stroke_curves: Sequence[Sequence[int]] | None = None,
+             stroke_junctions: Sequence[Sequence[int]] | None = None,
+             stroke_curves: Sequence[Sequence[int]] | None = None,
              coverage: Sequence[Sequence[float]] | None = None, n_curves: int | None = None) -> IntendedCurves:
     """Intended curves with the given per-stroke *paths*; by default one curve per stroke, fully covered,
     and every junction on every stroke."""

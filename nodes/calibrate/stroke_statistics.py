@@ -13,7 +13,7 @@ from .polylines import arc_length, project_onto_polyline
 
 #: Every statistic :meth:`StrokeStatistics.samples` returns, with what one sample is.
 STATISTICS: dict[str, str] = {
-    "deviation_mean": "stroke: mean distance to its intended curve / stroke length",
+    "deviation_mean": "stroke: mean distance to its intended curve (along its arc) / stroke length",
     "deviation_max": "stroke: largest distance to its intended curve / stroke length",
     "end_gap": "stroke end aiming at a junction: distance to it / stroke length",
     "overshoot": "stroke end passing its junction: distance past it along the curve / stroke length",
@@ -43,7 +43,8 @@ class StrokeStatistics:
     length : (n,) float64
         Stroke length / the intended curves' bounding-box diagonal.
     deviation_mean, deviation_max : (n,) float64
-        Mean and largest distance of the stroke's vertices to its intended path / stroke length.
+        Mean (over the stroke's arc length) and largest distance of the stroke to its intended
+        path / stroke length.
     spacing : (n,) float64
         Median distance between consecutive vertices / stroke length.
     speed : (n,) float64, diagonals per second
@@ -131,7 +132,9 @@ def stroke_statistics(
     the stroke's length, whose chord (corner to end, at least ``hook_min_chord`` × length) turns
     from the stroke's body (the chord of the next ``hook_window`` further in) by more than
     ``hook_angle`` (the network preprocessing's hook test, with lengths relative to the stroke
-    instead of the ink width, which real sources often do not record).
+    instead of the ink width, which real sources often do not record). The mean deviation is
+    the mean over the stroke's arc length, not over its vertices, so a device that samples the
+    slow ends of a stroke densely does not weigh them more.
 
     Parameters
     ----------
@@ -181,7 +184,8 @@ def stroke_statistics(
         length = t[-1]
         distance, _ = project_onto_polyline(stroke, path)
         per_stroke["length"][i] = length / intended.diagonal
-        per_stroke["deviation_mean"][i] = distance.mean() / length
+        # along the stroke's arc, not per vertex: devices sample at different rates and densities
+        per_stroke["deviation_mean"][i] = np.trapezoid(distance, t) / length / length
         per_stroke["deviation_max"][i] = distance.max() / length
         per_stroke["spacing"][i] = np.median(np.diff(t)) / length
         if times is not None:

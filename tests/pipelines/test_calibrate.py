@@ -45,14 +45,8 @@ def test_simulated_sketches_are_measured_from_the_store(simulated):
 
 
 def test_cli_compares_simulated_and_real(simulated, tmp_path, capsys):
-    if not (TUNING / "sketch_graph").is_dir():
-        pytest.skip(f"CASSIE tuning set not found at {TUNING}")
+    real = _real_folder(tmp_path)
     store, _ = simulated
-    real = tmp_path / "real"
-    for folder in ("sketch_history", "sketch_graph"):
-        (real / folder).mkdir(parents=True)
-        for stem in REAL:  # links, not copies
-            os.symlink(TUNING / folder / f"{stem}.json", real / folder / f"{stem}.json")
     png = tmp_path / "calibrate.png"
     args = ["dataset", "calibrate", "--store", store.url, "--scheduler", "sync", "--real", str(real),
             "--set", f"items.only={','.join(SIMULATED)}", "--set", "stroke_statistics.reach=0.3"]
@@ -74,3 +68,24 @@ def test_cli_rejects_an_unknown_node(simulated, capsys):
     store, _ = simulated
     assert main(["dataset", "calibrate", "--store", store.url, "--set", "stroke_statistic.reach=1"]) == 2
     assert "stroke_statistics" in capsys.readouterr().err
+
+
+def _real_folder(tmp_path: Path) -> Path:
+    if not (TUNING / "sketch_graph").is_dir():
+        pytest.skip(f"CASSIE tuning set not found at {TUNING}")
+    real = tmp_path / "real"
+    for folder in ("sketch_history", "sketch_graph"):
+        (real / folder).mkdir(parents=True)
+        for stem in REAL:  # links, not copies
+            os.symlink(TUNING / folder / f"{stem}.json", real / folder / f"{stem}.json")
+    return real
+
+
+def test_real_statistics_in_process_and_items(tmp_path):
+    from pipelines.calibrate import calibrate_items, real_statistics
+
+    real = _real_folder(tmp_path)
+    stats = real_statistics(real)
+    assert [s.sketch_id for s in stats] == list(REAL) and {s.source for s in stats} == {"cassie_graph"}
+    assert sorted(calibrate_items(directory=str(real), only_real=(REAL[1],))) == [REAL[1]]
+    assert calibrate_items(sketches={"P01_01": "ab" * 32}, directory="")["P01_01"]["sketch_file"].value is None

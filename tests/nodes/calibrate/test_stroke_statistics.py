@@ -33,7 +33,16 @@ def test_largest_deviation_is_the_bump():
     stats = _one(stroke)
     length = 0.98 + 2 * np.hypot(0.01, 0.1)
     assert stats.deviation_max[0] == pytest.approx(0.1 / length)
-    assert stats.deviation_mean[0] == pytest.approx(0.1 / 101 / length)
+    slant = np.hypot(0.01, 0.1)  # the two steps to and from the bump, each with mean distance 0.05
+    assert stats.deviation_mean[0] == pytest.approx(2 * 0.05 * slant / length / length)
+
+
+def test_mean_deviation_does_not_depend_on_the_sampling():
+    sparse = line((0, 0, 0), (1, 0, 0), 11)
+    dense = np.vstack([line((0, 0, 0), (0.5, 0, 0), 200)[:-1], line((0.5, 0, 0), (1, 0, 0), 6)])
+    tilted = [_one(p + np.outer(p[:, 0], [0, 0.02, 0])) for p in (sparse, dense)]  # 0 at x = 0 to 0.02 at x = 1
+    assert tilted[0].deviation_mean[0] == pytest.approx(tilted[1].deviation_mean[0])
+    assert tilted[0].deviation_mean[0] == pytest.approx(0.01 / np.hypot(1, 0.02), rel=1e-3)
 
 
 def test_overshoot_past_the_end_junction():

@@ -1,0 +1,253 @@
+"""One reconstruction scored against CASSIE's structure: its sketch graph's nodes and segments, and its patches."""
+from __future__ import annotations
+
+import json
+from typing import Any
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import maximum_bipartite_matching
+from scipy.spatial.distance import cdist
+
+from nodes.network.curve_network import CurveNetwork
+from nodes.surface.patches import Patches
+
+#: ``sketchSystem`` of a CASSIE ``raw_data`` file drawn in the Patch system (0 freehand, 1 armature).
+PATCH_SYSTEM = 2
+
+
+def evaluate_cassie_structure(
+    network: CurveNetwork,
+    patches: Patches,
+    graph: bytes,
+    raw_data: bytes | None,
+    *,
+    radius: float = 0.02,
+    min_jaccard: float = 0.5,
+) -> dict[str, Any]:
+    """Node, segment and patch precision, recall and F1 of one reconstruction against CASSIE's.
+
+    **Nodes.** Every node of *network* (junctions and free curve ends) against every node
+    of the sketch graph that ends at least one segment (stroke ends of degree 1 included),
+    matched one-to-one by the Hungarian method on their distances, pairs farther than
+    *radius* excluded (the most pairs, then the least total distance). Precision = matched
+    / our nodes, recall = matched / graph nodes.
+
+    **Segments.** Our curves are grouped into *chains*: maximal paths of curves through
+    nodes of degree 2 that match no graph node (a chain stops at a matched node, a free
+    end and a junction of three or more curves). A chain can stand for a graph segment
+    when its two end nodes are the nodes matched to the segment's two end nodes; chains
+    and segments are paired one-to-one (maximum bipartite matching), so a chain counts for
+    at most one of several parallel segments. Precision = paired chains / chains, recall =
+    found segments / segments.
+
+    **Patches** (only when *raw_data* is a Patch-system file, ``sketchSystem`` 2). Each
+    of our patches is the set of source stroke ids of its boundary curves (outer boundary
+    and holes; links carry no stroke); each CASSIE patch is ``allCreatedPatches[].strokesID``,
+    deduplicated by stroke set (CASSIE re-creates patches after edits). A pair counts when
+    its Jaccard index is ≥ *min_jaccard*; pairs are one-to-one (the most pairs, then the
+    largest total Jaccard). Precision = matched / our patches, recall = matched / CASSIE's.
+
+    A fraction whose denominator is empty is 0.
+
+    Parameters
+    ----------
+    network : CurveNetwork
+        Our curve network; ``strokes`` holds the sketch stroke ids (CASSIE's) of each curve.
+    patches : Patches
+        Our surface patches on *network* (``patch_curves`` and ``hole_curves`` index its curves).
+    graph : bytes
+        CASSIE's ``sketch_graph/<stem>.json``: ``nodes[].id``, ``nodes[].position`` (metres),
+        ``segments[].nodes`` (two node ids each).
+    raw_data : bytes or None
+        CASSIE's ``raw_data/<stem>.json`` (``sketchSystem``, ``allCreatedPatches``), or None.
+    radius : float, default 0.02, metres
+        Node matching distance; > 0.
+    min_jaccard : float, default 0.5
+        Smallest Jaccard index of a matched patch pair; in (0, 1].
+
+    Returns
+    -------
+    dict
+        ``n_graph_nodes``, ``n_nodes``, ``n_matched_nodes``, ``node_precision``,
+        ``node_recall``, ``node_f1``; ``n_graph_segments``, ``n_chains``,
+        ``n_found_segments``, ``segment_precision``, ``segment_recall``, ``segment_f1``;
+        ``patch_system`` (bool) and, for a Patch-system sketch, ``n_graph_patches``,
+        ``n_patches``, ``n_matched_patches``, ``patch_precision``, ``patch_recall``,
+        ``patch_f1`` (None otherwise). Fractions in [0, 1].
+
+    Raises
+    ------
+    ValueError
+        Parameters out of range, patches referring to curves *network* does not have, or
+        a graph / raw_data file that is not CASSIE's JSON.
+    """
+    if not (np.isfinite(radius) and radius > 0):
+        raise ValueError(f"expected radius > 0 metres, got {radius}")
+    if not (np.isfinite(min_jaccard) and 0 < min_jaccard <= 1):
+        raise ValueError(f"expected min_jaccard in (0, 1], got {min_jaccard}")
+    graph_positions, graph_segments = _read_graph(graph)
+    system, cassie_patches = _read_patches(raw_data)
+    curve_nodes = np.asarray(network.curve_nodes, np.int64).reshape(-1, 2)
+    our_positions = np.asarray(network.node_positions, np.float64).reshape(-1, 3)
+    used = np.flatnonzero(np.bincount(curve_nodes.ravel(), minlength=len(our_positions)) > 0)
+
+    result: dict[str, Any] = {}
+    node_of_graph_node = _match_nodes(graph_positions, our_positions, used, radius, result)
+    _score_segments(graph_segments, node_of_graph_node, curve_nodes, len(our_positions), result)
+    result["patch_system"] = system == PATCH_SYSTEM
+    keys = ("n_graph_patches", "n_patches", "n_matched_patches", "patch_precision", "patch_recall", "patch_f1")
+    result.update(dict.fromkeys(keys))
+    if system == PATCH_SYSTEM:
+        _score_patches(_our_patch_strokes(network, patches), cassie_patches, min_jaccard, result)
+    return result
+
+
+def _read_graph(graph: bytes) -> tuple[np.ndarray, np.ndarray]:
+    """Positions (n, 3) of the graph nodes that end a segment, and the segments (s, 2) as rows of them."""
+    try:
+        data = json.loads(graph)
+        ids = [int(node["id"]) for node in data["nodes"]]
+        positions = np.array([node["position"] for node in data["nodes"]], np.float64).reshape(len(ids), 3)
+        row = {node_id: k for k, node_id in enumerate(ids)}
+        pairs = [[row[int(v)] for v in seg["nodes"]] for seg in data["segments"]]
+    except (ValueError, KeyError, TypeError) as exc:
+        raise ValueError(f"expected a CASSIE sketch_graph JSON with nodes[].id, nodes[].position and "
+                         f"segments[].nodes, got {type(exc).__name__}: {exc}") from exc
+    if any(len(pair) != 2 for pair in pairs):
+        raise ValueError(f"expected two node ids per sketch_graph segment, got {min(pairs, key=len)}")
+    segments = np.array(pairs, np.int64).reshape(-1, 2)
+    if len(set(ids)) != len(ids) or not np.all(np.isfinite(positions)):
+        raise ValueError("expected distinct node ids and finite positions in the sketch_graph")
+    ends = np.unique(segments)
+    renumber = np.full(len(ids), -1, np.int64)
+    renumber[ends] = np.arange(len(ends))
+    return positions[ends], renumber[segments]
+
+
+def _read_patches(raw_data: bytes | None) -> tuple[int | None, list[frozenset[int]]]:
+    """The ``sketchSystem`` and the distinct stroke sets of ``allCreatedPatches`` (sorted)."""
+    if raw_data is None:
+        return None, []
+    try:
+        data = json.loads(raw_data)
+        system = int(data["sketchSystem"])
+        sets = {frozenset(int(s) for s in patch["strokesID"]) for patch in data.get("allCreatedPatches", [])}
+    except (ValueError, KeyError, TypeError) as exc:
+        raise ValueError(f"expected a CASSIE raw_data JSON with sketchSystem and allCreatedPatches[].strokesID, "
+                         f"got {type(exc).__name__}: {exc}") from exc
+    return system, sorted(sets, key=sorted)
+
+
+def _match_nodes(graph_positions: np.ndarray, our_positions: np.ndarray, used: np.ndarray, radius: float,
+                 result: dict[str, Any]) -> dict[int, int]:
+    """Graph node row -> our matched node; fills the node scores into *result*."""
+    pairs = _one_to_one(cdist(graph_positions, our_positions[used]), radius)
+    precision, recall = _fractions(len(pairs), len(used), len(graph_positions))
+    result.update({"n_graph_nodes": len(graph_positions), "n_nodes": len(used), "n_matched_nodes": len(pairs),
+                   "node_precision": precision, "node_recall": recall, "node_f1": _f1(precision, recall)})
+    return {int(g): int(used[o]) for g, o in pairs}
+
+
+def _score_segments(graph_segments: np.ndarray, node_of_graph_node: dict[int, int], curve_nodes: np.ndarray,
+                    n_nodes: int, result: dict[str, Any]) -> None:
+    """Pair our chains with the graph segments; fills the segment scores into *result*."""
+    matched = np.zeros(n_nodes, bool)
+    matched[list(node_of_graph_node.values())] = True
+    ends = _chain_ends(curve_nodes, n_nodes, matched)
+    by_ends: dict[tuple[int, int], list[int]] = {}
+    for k, (a, b) in enumerate(ends):
+        by_ends.setdefault((min(a, b), max(a, b)), []).append(k)
+    rows, cols = [], []
+    for s, (u, v) in enumerate(graph_segments):
+        a, b = node_of_graph_node.get(int(u), -1), node_of_graph_node.get(int(v), -1)
+        if a >= 0 and b >= 0:
+            for k in by_ends.get((min(a, b), max(a, b)), []):
+                rows.append(s)
+                cols.append(k)
+    found = 0
+    if rows:
+        candidates = csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(len(graph_segments), len(ends)))
+        found = int(np.sum(maximum_bipartite_matching(candidates, perm_type="column") >= 0))
+    precision, recall = _fractions(found, len(ends), len(graph_segments))
+    result.update({"n_graph_segments": len(graph_segments), "n_chains": len(ends), "n_found_segments": found,
+                   "segment_precision": precision, "segment_recall": recall, "segment_f1": _f1(precision, recall)})
+
+
+def _chain_ends(curve_nodes: np.ndarray, n_nodes: int, stop: np.ndarray) -> list[tuple[int, int]]:
+    """End nodes of the maximal chains of curves through unstopped nodes of degree 2.
+
+    Hand-written walk (no library splits a multigraph at chosen nodes into paths); a
+    closed loop of unstopped degree-2 nodes is one chain from and back to its first node.
+    """
+    degree = np.bincount(curve_nodes.ravel(), minlength=n_nodes)
+    stop = stop | (degree != 2)
+    incident: list[list[tuple[int, int]]] = [[] for _ in range(n_nodes)]
+    for c, (a, b) in enumerate(curve_nodes):
+        incident[int(a)].append((c, 0))
+        incident[int(b)].append((c, 1))
+    visited = np.zeros(len(curve_nodes), bool)
+
+    def walk(start: int, curve: int, side: int) -> tuple[int, int]:
+        while True:
+            visited[curve] = True
+            node = int(curve_nodes[curve, 1 - side])
+            if stop[node] or node == start:
+                return start, node
+            entered = (curve, 1 - side)
+            curve, side = next(inc for inc in incident[node] if inc != entered)
+            if visited[curve]:
+                return start, node
+
+    ends = [walk(int(node), c, side) for node in np.flatnonzero(stop) for c, side in incident[node]
+            if not visited[c]]
+    return ends + [walk(int(curve_nodes[c, 0]), c, 0) for c in range(len(curve_nodes)) if not visited[c]]
+
+
+def _our_patch_strokes(network: CurveNetwork, patches: Patches) -> list[frozenset[int]]:
+    """Source stroke ids of each patch's boundary curves (outer boundary and holes)."""
+    curves: list[list[int]] = [[int(c) for c in patches.patch_curves[p]] for p in range(patches.n_patches)]
+    for h in range(len(patches.hole_curves)):
+        curves[int(patches.hole_patch[h])].extend(int(c) for c in patches.hole_curves[h])
+    flat = [c for row in curves for c in row]
+    if flat and max(flat) >= network.n_curves:
+        raise ValueError(f"expected patch boundary curves in 0..{network.n_curves - 1}, got {max(flat)}")
+    return [frozenset(int(s) for c in row if c >= 0 for s in network.strokes[c]) for row in curves]
+
+
+def _score_patches(ours: list[frozenset[int]], theirs: list[frozenset[int]], min_jaccard: float,
+                   result: dict[str, Any]) -> None:
+    """Match our patches with CASSIE's by Jaccard index; fills the patch scores into *result*."""
+    jaccard = np.zeros((len(ours), len(theirs)))
+    for i, a in enumerate(ours):
+        for j, b in enumerate(theirs):
+            union = len(a | b)
+            jaccard[i, j] = len(a & b) / union if union else 0.0
+    pairs = _one_to_one(1.0 - jaccard, 1.0 - min_jaccard)
+    precision, recall = _fractions(len(pairs), len(ours), len(theirs))
+    result.update({"n_graph_patches": len(theirs), "n_patches": len(ours), "n_matched_patches": len(pairs),
+                   "patch_precision": precision, "patch_recall": recall, "patch_f1": _f1(precision, recall)})
+
+
+def _one_to_one(cost: np.ndarray, threshold: float) -> np.ndarray:
+    """(k, 2) one-to-one (row, column) pairs with cost ≤ threshold: the most pairs, then the least total cost.
+
+    Inadmissible pairs cost more than any sum of admissible ones, so the Hungarian method
+    first maximises the number of admissible pairs; they are dropped after the assignment.
+    """
+    admissible = cost <= threshold + 1e-12
+    if not admissible.any():
+        return np.zeros((0, 2), np.int64)
+    big = 2.0 * (min(cost.shape) + 1) * max(float(cost[admissible].max()), threshold, 1.0) + 1.0
+    rows, cols = linear_sum_assignment(np.where(admissible, cost, big))
+    keep = admissible[rows, cols]
+    return np.stack([rows[keep], cols[keep]], axis=1).astype(np.int64)
+
+
+def _fractions(matched: int, ours: int, theirs: int) -> tuple[float, float]:
+    return (matched / ours if ours else 0.0), (matched / theirs if theirs else 0.0)
+
+
+def _f1(precision: float, recall: float) -> float:
+    return 2.0 * precision * recall / (precision + recall) if precision + recall > 0 else 0.0

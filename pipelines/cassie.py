@@ -1,38 +1,41 @@
-"""The CASSIE sample (real sketches, MIT data, beside the repository): each ``sketch_history`` file
--> the sketch -> our classifier's stroke types (the dataset's final model, read from the store) and,
-with every stroke Shape, the curve network -> counts and junction recall against its sketch graph."""
+"""CASSIE sketches (real sketches, MIT data, beside the repository): each ``sketch_history`` file is
+reconstructed like ``s2s reconstruct`` reconstructs it (the method's stages with the dataset's final
+classifier, whose GEO fallback types CASSIE's curves Shape; no Scribbles, so the surface comes from
+the global cycles), then scored against CASSIE's own structure: its sketch graph's nodes and
+segments and, for the Patch system, the patches it created."""
 from __future__ import annotations
 
 from pathlib import Path
 
-from nodes.cassie.all_shape_types import all_shape_types
 from nodes.cassie.cassie_scores import cassie_scores
 from nodes.cassie.evaluate_cassie import evaluate_cassie
-from nodes.classify.classify_strokes import classify_strokes
-from nodes.features.stroke_features import stroke_features
-from nodes.network.cluster_shape_strokes import cluster_shape_strokes
-from nodes.network.consolidate_clusters import consolidate_clusters
-from nodes.network.preprocess_shape_strokes import preprocess_shape_strokes
-from nodes.network.recover_topology import recover_topology
+from nodes.cassie.evaluate_cassie_structure import evaluate_cassie_structure
 from nodes.sketch.import_sketch import import_sketch
 from s2s_graph.errors import InputError, PipelineError
 from s2s_graph.node import node
 from s2s_graph.pipeline import File, Items, Job, Pipeline, Stored, Value
 
+from .stages import method_nodes
+
 #: The CASSIE sample beside the repository (``../shared/datasets/cassie-sample``); never copied into it.
 CASSIE_DEFAULT = Path(__file__).resolve().parents[2] / "shared" / "datasets" / "cassie-sample"
+#: The CASSIE tuning set beside the repository: every structured sketch of participants 01–04.
+CASSIE_TUNING = CASSIE_DEFAULT.parent / "cassie-tuning"
 
 
-def cassie_items(*, directory: str = str(CASSIE_DEFAULT), classifier: str = "") -> Items:
-    """One item per ``sketch_history/*.json`` of *directory*.
+def cassie_items(*, directory: str = str(CASSIE_DEFAULT), classifier: str = "", only: tuple[str, ...] = ()) -> Items:
+    """One item per ``sketch_history/*.json`` of *directory*, with its graph and raw data when present.
 
     Parameters
     ----------
     directory : str
-        The cassie-sample folder (``sketch_history/`` and optionally ``sketch_graph/``).
+        A CASSIE folder: ``sketch_history/`` and optionally ``sketch_graph/`` and ``raw_data/``
+        (files named by the same stem).
     classifier : str
         Content hash of a trained classifier artifact in the run's store (the dataset job's
         ``classifier``); ``s2s evaluate`` and ``s2s network cassie`` set it.
+    only : tuple of str
+        File stems to keep (all when empty).
     """
     if not classifier:
         raise PipelineError("expected --set items.classifier=<content hash of the dataset's classifier>, got none "
@@ -40,11 +43,16 @@ def cassie_items(*, directory: str = str(CASSIE_DEFAULT), classifier: str = "") 
     files = sorted((Path(directory) / "sketch_history").glob("*.json"))
     if not files:
         raise InputError("expected CASSIE sketches (sketch_history/*.json), got none", file=str(Path(directory)))
+    unknown = sorted(set(only) - {path.stem for path in files})
+    if unknown:
+        raise PipelineError(f"expected sketch stems of {directory}/sketch_history, got unknown {unknown}")
+    files = [path for path in files if not only or path.stem in only]
     items = {}
     for path in files:
-        graph = Path(directory) / "sketch_graph" / path.name
+        graph, raw = (Path(directory) / sub / path.name for sub in ("sketch_graph", "raw_data"))
         items[path.stem] = {"sketch_file": File(str(path)), "sketch_name": Value(path.name),
                             "graph_file": File(str(graph)) if graph.exists() else Value(None),
+                            "raw_file": File(str(raw)) if raw.exists() else Value(None),
                             "classifier": Stored(classifier)}
     return items
 
@@ -53,22 +61,18 @@ def cassie_pipeline() -> Pipeline:
     return Pipeline(
         [
             node(import_sketch, inputs=["sketch_file", "sketch_name"], outputs="sketch"),
-            node(stroke_features, inputs="sketch", outputs="features"),
-            node(classify_strokes, inputs=["features", "classifier"], outputs="stroke_types"),
-            node(all_shape_types, inputs="sketch", outputs="shape_types"),
-            node(preprocess_shape_strokes, inputs=["sketch", "shape_types"], outputs="shape_strokes"),
-            node(cluster_shape_strokes, inputs="shape_strokes", outputs="shape_clusters"),
-            node(consolidate_clusters, inputs=["shape_strokes", "shape_clusters"], outputs="edge_curves"),
-            node(recover_topology, inputs="edge_curves", outputs="curve_network"),
+            *method_nodes(),  # `s2s reconstruct`'s stages, same names and parameters (shared cache keys)
             node(evaluate_cassie, inputs=["sketch", "stroke_types", "shape_strokes", "shape_clusters", "curve_network",
                                           "graph_file"], outputs="cassie_evaluation"),
-            node(cassie_scores, inputs="cassie_evaluation", outputs="cassie_scores", fan_in=True),
+            node(evaluate_cassie_structure, inputs=["curve_network", "patches", "graph_file", "raw_file"],
+                 outputs="cassie_structure"),
+            node(cassie_scores, inputs=["cassie_evaluation", "cassie_structure"], outputs="cassie_scores", fan_in=True),
         ],
-        sources=["sketch_file", "sketch_name", "graph_file", "classifier"],
+        sources=["sketch_file", "sketch_name", "graph_file", "raw_file", "classifier"],
     )
 
 
 def cassie_job() -> Job:
     return Job("cassie", cassie_pipeline(), cassie_items,
-               "the CASSIE sample: our classifier's Shape strokes and the all-Shape network against its sketch graph",
+               "CASSIE sketches reconstructed like `s2s reconstruct` does, against CASSIE's sketch graph and patches",
                metrics="cassie_scores")

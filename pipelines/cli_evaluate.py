@@ -14,7 +14,7 @@ from typing import Any
 from s2s_graph.errors import S2SError
 from s2s_graph.store import Store
 
-from .cassie import CASSIE_DEFAULT
+from .cassie import CASSIE_DEFAULT, CASSIE_TUNING
 from .cli_dataset import DEFAULT_NAME, _artifact, _scheduler, _variant
 from .runtimes import PAPER_STAGES, compute_seconds, paper_runtime_table, stage_seconds
 
@@ -24,6 +24,9 @@ REPORT_TARGETS = ("evaluation", "dataset_stats", "relevance", "ablation", "netwo
 #: The summary's scalar scores: key -> column of the evaluation tables' means.
 SUMMARY_KEYS = ("shape_ari", "junction_f1", "edge_f1", "curve_deviation", "scribble_ari", "face_f1", "face_f1_global",
                 "chamfer", "fscore_1pct")
+#: The dataset variant drawn by the simulator calibrated on real strokes; its section needs it built.
+REAL_VARIANT = "mrsketch47-real"
+REAL_VARIANT_BUILD = f"s2s dataset build --name {REAL_VARIANT} --noise real"
 
 
 def machine() -> dict[str, Any]:
@@ -38,9 +41,30 @@ def machine() -> dict[str, Any]:
             "system": f"{platform.system()} {platform.release()}", "python": platform.python_version()}
 
 
+def scores_summary(evaluation: dict[str, Any]) -> dict[str, Any]:
+    """The summary's scores from an ``evaluation`` artifact: classification, the means of
+    :data:`SUMMARY_KEYS` and the baselines' Chamfer and F-score."""
+    means = evaluation["means"]
+    return {
+        "classification": dict(evaluation["classification"]),
+        **{k: means[k] for k in SUMMARY_KEYS},
+        "baselines": {
+            **{name: {"chamfer": means[f"{name}_chamfer"], "fscore_1pct": means[f"{name}_fscore_1pct"]}
+               for name in ("poisson", "ball_pivoting", "alpha_shape")},
+            "global_cycles": {"chamfer": means["chamfer_global"], "fscore_1pct": means["fscore_1pct_global"],
+                              "face_f1": means["face_f1_global"]},
+        },
+    }
+
+
 def build_report(store: Store, record: dict[str, Any], cassie: dict[str, Any] | None, cassie_record: dict | None,
-                 variant: dict[str, Any]) -> dict[str, Any]:
-    """The report as JSON-like data: every figure read from the run's artifacts or key records."""
+                 variant: dict[str, Any], *, cassie_tuning: dict[str, Any] | None = None,
+                 real_variant: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The report as JSON-like data: every figure read from the run's artifacts or key records.
+
+    *cassie_tuning* is the CASSIE tuning set's summary (``cli_network.cassie_summary``),
+    *real_variant* what :func:`real_variant_section` returns; None when not computed.
+    """
     from nodes.evaluation.paper_tables import PAPER_MACHINE
 
     from .cli_classifier import report_json
@@ -53,14 +77,7 @@ def build_report(store: Store, record: dict[str, Any], cassie: dict[str, Any] | 
     all_seconds = compute_seconds(store, record)
     means = evaluation["means"]
     summary: dict[str, Any] = {
-        "classification": dict(evaluation["classification"]),
-        **{k: means[k] for k in SUMMARY_KEYS},
-        "baselines": {
-            **{name: {"chamfer": means[f"{name}_chamfer"], "fscore_1pct": means[f"{name}_fscore_1pct"]}
-               for name in ("poisson", "ball_pivoting", "alpha_shape")},
-            "global_cycles": {"chamfer": means["chamfer_global"], "fscore_1pct": means["fscore_1pct_global"],
-                              "face_f1": means["face_f1_global"]},
-        },
+        **scores_summary(evaluation),
         "runtime_s": {
             "total": round(sum(all_seconds.values()), 2),
             **{s: round(sum(r["seconds"][s] for r in rows), 2) for s in PAPER_STAGES},
@@ -90,7 +107,26 @@ def build_report(store: Store, record: dict[str, Any], cassie: dict[str, Any] | 
                             "ratio = paper / ours"},
         "cassie": cassie,
         "cassie_run_id": cassie_record["run_id"] if cassie_record else None,
+        "cassie_tuning": cassie_tuning,
+        "real_variant": real_variant,
     }
+
+
+def real_variant_section(args: argparse.Namespace, store: Store, *, progress: bool = False) -> dict[str, Any]:
+    """The main scores of the dataset variant :data:`REAL_VARIANT` when it is built in *store*
+    (its evaluation computed, or read from the cache, with the same ``--set`` / ``--params``);
+    otherwise ``built`` False and the command that builds it."""
+    from .cli_classifier import _run_targets
+
+    section: dict[str, Any] = {"name": REAL_VARIANT, "build": REAL_VARIANT_BUILD}
+    variant = store.read_json(store.path("datasets", f"{REAL_VARIANT}.json"))
+    if variant is None:
+        return {**section, "built": False}
+    _, record = _run_targets(argparse.Namespace(**{**vars(args), "dataset": REAL_VARIANT}), ("evaluation",),
+                             progress=progress)
+    evaluation = _artifact(store, record, "*", "evaluation")
+    return {**section, "built": True, "variant": variant, "run_id": record["run_id"],
+            "n_sketches": len(evaluation["sketches"]), "summary": scores_summary(evaluation)}
 
 
 def evaluate(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, bytes], str]:
@@ -98,15 +134,20 @@ def evaluate(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, bytes]
     from nodes.report.evaluation_plots import evaluation_plots
 
     from .cli_classifier import _run_targets, report_markdown
-    from .cli_network import cassie_networks
+    from .cli_network import cassie_networks, cassie_summary
 
     store, record = _run_targets(args, REPORT_TARGETS, progress=not args.json)
-    cassie = cassie_record = None
+    classifier = next(e["outputs"]["classifier"] for e in record["executions"] if "classifier" in e["outputs"])
+    cassie = cassie_record = tuning = None
     if (Path(args.cassie) / "sketch_history").is_dir():
-        classifier = next(e["outputs"]["classifier"] for e in record["executions"] if "classifier" in e["outputs"])
         cassie, cassie_record = cassie_networks(store, classifier, directory=Path(args.cassie),
                                                 scheduler=_scheduler(args))
-    report = build_report(store, record, cassie, cassie_record, _variant(store, args.dataset))
+    if (Path(args.cassie_tuning) / "sketch_history").is_dir():
+        scores, tuning_record = cassie_networks(store, classifier, directory=Path(args.cassie_tuning),
+                                                scheduler=_scheduler(args))
+        tuning = {**cassie_summary(scores), "directory": str(args.cassie_tuning), "run_id": tuning_record["run_id"]}
+    report = build_report(store, record, cassie, cassie_record, _variant(store, args.dataset), cassie_tuning=tuning,
+                          real_variant=real_variant_section(args, store, progress=not args.json))
     tables = report_markdown(_artifact(store, record, "*", "relevance"), _artifact(store, record, "*", "ablation"))
     return report, evaluation_plots(report), tables
 
@@ -137,6 +178,8 @@ def add_evaluate_command(sub: Any, common: Callable[..., None]) -> None:
     p.add_argument("--dataset", default=DEFAULT_NAME, help="dataset variant name (see `s2s dataset build`)")
     p.add_argument("-o", "--output", default="reports", help="directory for report.md, report.json and plots")
     p.add_argument("--cassie", default=str(CASSIE_DEFAULT), help="the cassie-sample folder (skipped when absent)")
+    p.add_argument("--cassie-tuning", default=str(CASSIE_TUNING),
+                   help="the CASSIE tuning set (skipped when absent)")
     p.set_defaults(func=cmd_evaluate)
 
 

@@ -85,16 +85,19 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def cassie_networks(store: Store, classifier: str, *, directory: Path = CASSIE_DEFAULT, radius: float = 0.02,
-                    scheduler: Any = None, progress: bool = False) -> tuple[dict[str, Any], dict[str, Any]]:
-    """Run the (cached) ``cassie`` job: every sketch of *directory* with *classifier* (a content hash).
+                    only: tuple[str, ...] = (), scheduler: Any = None,
+                    progress: bool = False) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Run the (cached) ``cassie`` job: every sketch of *directory* (or the stems *only*) with
+    *classifier* (a content hash).
 
     Returns the ``cassie_scores`` artifact (rows with counts, Shape strokes by our classifier and,
-    where a ``sketch_graph`` exists, junction recall within *radius*) and the run record.
+    where a ``sketch_graph`` exists, junction recall and node / segment scores within *radius*;
+    patch scores for the Patch-system sketches; their means) and the run record.
     """
     from .cassie import cassie_job
 
-    overrides = {"items": {"directory": str(directory), "classifier": classifier},
-                 "evaluate_cassie": {"radius": radius}}
+    overrides = {"items": {"directory": str(directory), "classifier": classifier, "only": tuple(only)},
+                 "evaluate_cassie": {"radius": radius}, "evaluate_cassie_structure": {"radius": radius}}
     record = run(cassie_job(), store, overrides, scheduler=scheduler, progress=progress)
     failed = [e for e in record["executions"] if e["status"] == "failed"]
     if failed:
@@ -115,26 +118,43 @@ def dataset_classifier(args: argparse.Namespace, *, progress: bool = False,
     return store, next(e["outputs"]["classifier"] for e in record["executions"] if "classifier" in e["outputs"])
 
 
+#: The per-sketch keys of ``s2s network cassie --json`` (besides ``seconds``).
+CASSIE_ROW_KEYS = ("sketch", "strokes", "classified_shape", "curves", "junctions", "patch_system",
+                   *(f"{g}_{m}" for g in ("node", "segment", "patch") for m in ("precision", "recall", "f1")),
+                   "n_nodes", "n_graph_nodes", "n_matched_nodes", "n_chains", "n_graph_segments", "n_found_segments",
+                   "n_patches", "n_graph_patches", "n_matched_patches")
+
+
+def cassie_summary(scores: dict[str, Any], seconds: dict[str, float] | None = None) -> dict[str, Any]:
+    """The ``cassie_scores`` artifact as printed: per-sketch rows (:data:`CASSIE_ROW_KEYS`, and the
+    compute seconds of each sketch when given) and the means of the node, segment and patch scores."""
+    rows = [{k: r.get(k) for k in CASSIE_ROW_KEYS} for r in scores["sketches"]]
+    if seconds is not None:
+        for r in rows:
+            r["seconds"] = round(seconds.get(r["sketch"], 0.0), 3)
+    mean = {f"{g}_{m}": scores[f"{g}_{m}"] for g in ("node", "segment", "patch") for m in ("precision", "recall", "f1")}
+    return {"sketches": rows, "mean": mean, "n_sketches": scores["n_sketches"], "n_with_graph": scores["n_with_graph"],
+            "n_patch_system": scores["n_patch_system"]}
+
+
 def cmd_cassie(args: argparse.Namespace) -> int:
+    from nodes.report.cassie_markdown import cassie_markdown
+
     store, classifier = dataset_classifier(args)
-    scores, record = cassie_networks(store, classifier, directory=Path(args.directory), radius=args.radius,
+    only = tuple(s for s in args.only.split(",") if s) if args.only else ()
+    scores, record = cassie_networks(store, classifier, directory=Path(args.directory), radius=args.radius, only=only,
                                      scheduler=_scheduler(args))
-    rows = scores["sketches"]
-    seconds = compute_seconds(store, record)
-    for r in rows:
-        r["seconds"] = round(sum(s for (item, _), s in seconds.items() if item == r["sketch"]), 3)
+    per_item: dict[str, float] = {}
+    for (item, _), s in compute_seconds(store, record).items():
+        per_item[item] = per_item.get(item, 0.0) + s
+    summary = cassie_summary(scores, per_item)
     if args.json:
-        print(json.dumps(rows, indent=2))
+        print(json.dumps(summary, indent=2))
         return 0
-    for r in rows:
-        line = (f"{r['sketch']}: {r['strokes']} strokes -> {r['pieces']} pieces, {r['clusters']} clusters, "
-                f"{r['curves']} curves, {r['junctions']} junctions ({r['seconds']} s)")
-        if "junction_recall" in r:
-            line += (f"; sketch_graph junctions (>= 2 segments) {r['n_graph_junctions']}: recall within "
-                     f"{100 * r['radius']:g} cm {r['junction_recall']:.3f} by junctions, {r['node_recall']:.3f} by any node")
-        else:
-            line += "; no sketch_graph to compare with"
-        print(line)
+    print(f"CASSIE sketches of {args.directory} reconstructed like `s2s reconstruct` (the dataset {args.dataset}'s "
+          f"classifier) against CASSIE's sketch graph (nodes one-to-one within {100 * args.radius:g} cm, segments) and "
+          "patches (Patch system; Jaccard >= 0.5 over source strokes)")
+    print(cassie_markdown(summary))
     return 0
 
 
@@ -145,9 +165,12 @@ def add_network_command(sub: Any, common: Callable[..., None]) -> None:
     common(p, pipeline=False)
     p.add_argument("--dataset", default=DEFAULT_NAME, help="dataset variant name (see `s2s dataset build`)")
     p.set_defaults(func=cmd_report)
-    p = nsub.add_parser("cassie", help="networks of the CASSIE sample (all strokes Shape) against its sketch_graph")
+    p = nsub.add_parser("cassie", help="CASSIE sketches reconstructed and scored against their sketch graph and patches")
     common(p, pipeline=False)
     p.add_argument("--dataset", default=DEFAULT_NAME, help="dataset variant whose classifier types the strokes")
-    p.add_argument("--directory", default=str(CASSIE_DEFAULT), help="the cassie-sample folder")
+    p.add_argument("--directory", default=str(CASSIE_DEFAULT),
+                   help="a CASSIE folder: sketch_history/, sketch_graph/, raw_data/ (default the cassie-sample; "
+                        "the tuning set is ../shared/datasets/cassie-tuning)")
     p.add_argument("--radius", type=float, default=0.02, help="matching distance, metres (default 0.02)")
+    p.add_argument("--only", default="", help="comma-separated file stems to run (default all), e.g. 04-1-1,02-2-1")
     p.set_defaults(func=cmd_cassie)

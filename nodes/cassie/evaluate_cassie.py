@@ -31,10 +31,10 @@ def evaluate_cassie(
     sketch : Sketch
         The imported CASSIE ``sketch_history`` sketch.
     stroke_types : StrokeTypes
-        Our classifier's types for its strokes (the network itself is built with every
-        stroke Shape, CASSIE's convention: its strokes are all curves).
+        Our classifier's types for its strokes (CASSIE has no stylus data, so its GEO
+        fallback model types them).
     shape_strokes, shape_clusters, curve_network
-        The network stages' outputs with every stroke Shape.
+        The network stages' outputs from those types.
     graph : bytes or None
         CASSIE's ``sketch_graph/<stem>.json`` (``nodes`` with ``position`` and
         ``neighbor_edges``), or None when the sample has none.
@@ -47,7 +47,8 @@ def evaluate_cassie(
         ``sketch``, ``strokes``, ``classified_shape`` (strokes our classifier calls Shape),
         ``shape_share``, ``model``, ``pieces``, ``clusters``, ``curves``, ``nodes``,
         ``junctions``, and with a graph the
-        :func:`~nodes.network.graph_junction_recall.graph_junction_recall` figures.
+        :func:`~nodes.network.graph_junction_recall.graph_junction_recall` figures (its
+        ``node_recall`` named ``junction_recall_any_node``).
 
     Raises
     ------
@@ -74,5 +75,9 @@ def evaluate_cassie(
     except (ValueError, KeyError, TypeError) as exc:
         raise ValueError(f"sketch {sketch.sketch_id}: expected a CASSIE sketch_graph JSON with nodes[].position and "
                          f"nodes[].neighbor_edges, got {type(exc).__name__}: {exc}") from exc
-    row.update(graph_junction_recall(curve_network, positions, degree, radius=radius))
+    recall = graph_junction_recall(curve_network, positions, degree, radius=radius)
+    # "node_recall" there counts graph junctions near any of our nodes; the row's node scores are
+    # evaluate_cassie_structure's, over all graph nodes
+    recall["junction_recall_any_node"] = recall.pop("node_recall")
+    row.update(recall)
     return row

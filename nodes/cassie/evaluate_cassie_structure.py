@@ -15,12 +15,16 @@ from nodes.surface.patches import Patches
 
 #: ``sketchSystem`` of a CASSIE ``raw_data`` file drawn in the Patch system (0 freehand, 1 armature).
 PATCH_SYSTEM = 2
+#: The graph figures (None without a graph) and the patch figures (None unless a Patch-system sketch).
+GRAPH_KEYS = ("n_graph_nodes", "n_nodes", "n_matched_nodes", "node_precision", "node_recall", "node_f1",
+              "n_graph_segments", "n_chains", "n_found_segments", "segment_precision", "segment_recall", "segment_f1")
+PATCH_KEYS = ("n_graph_patches", "n_patches", "n_matched_patches", "patch_precision", "patch_recall", "patch_f1")
 
 
 def evaluate_cassie_structure(
     network: CurveNetwork,
     patches: Patches,
-    graph: bytes,
+    graph: bytes | None,
     raw_data: bytes | None,
     *,
     radius: float = 0.02,
@@ -49,7 +53,8 @@ def evaluate_cassie_structure(
     its Jaccard index is ≥ *min_jaccard*; pairs are one-to-one (the most pairs, then the
     largest total Jaccard). Precision = matched / our patches, recall = matched / CASSIE's.
 
-    A fraction whose denominator is empty is 0.
+    A fraction whose denominator is empty is 0. Without a graph (a freehand sketch) the
+    node and segment figures are None.
 
     Parameters
     ----------
@@ -57,9 +62,9 @@ def evaluate_cassie_structure(
         Our curve network; ``strokes`` holds the sketch stroke ids (CASSIE's) of each curve.
     patches : Patches
         Our surface patches on *network* (``patch_curves`` and ``hole_curves`` index its curves).
-    graph : bytes
+    graph : bytes or None
         CASSIE's ``sketch_graph/<stem>.json``: ``nodes[].id``, ``nodes[].position`` (metres),
-        ``segments[].nodes`` (two node ids each).
+        ``segments[].nodes`` (two node ids each); None when the sketch has none.
     raw_data : bytes or None
         CASSIE's ``raw_data/<stem>.json`` (``sketchSystem``, ``allCreatedPatches``), or None.
     radius : float, default 0.02, metres
@@ -72,7 +77,8 @@ def evaluate_cassie_structure(
     dict
         ``n_graph_nodes``, ``n_nodes``, ``n_matched_nodes``, ``node_precision``,
         ``node_recall``, ``node_f1``; ``n_graph_segments``, ``n_chains``,
-        ``n_found_segments``, ``segment_precision``, ``segment_recall``, ``segment_f1``;
+        ``n_found_segments``, ``segment_precision``, ``segment_recall``, ``segment_f1`` (None
+        without a graph);
         ``patch_system`` (bool) and, for a Patch-system sketch, ``n_graph_patches``,
         ``n_patches``, ``n_matched_patches``, ``patch_precision``, ``patch_recall``,
         ``patch_f1`` (None otherwise). Fractions in [0, 1].
@@ -87,18 +93,17 @@ def evaluate_cassie_structure(
         raise ValueError(f"expected radius > 0 metres, got {radius}")
     if not (np.isfinite(min_jaccard) and 0 < min_jaccard <= 1):
         raise ValueError(f"expected min_jaccard in (0, 1], got {min_jaccard}")
-    graph_positions, graph_segments = _read_graph(graph)
     system, cassie_patches = _read_patches(raw_data)
-    curve_nodes = np.asarray(network.curve_nodes, np.int64).reshape(-1, 2)
-    our_positions = np.asarray(network.node_positions, np.float64).reshape(-1, 3)
-    used = np.flatnonzero(np.bincount(curve_nodes.ravel(), minlength=len(our_positions)) > 0)
-
-    result: dict[str, Any] = {}
-    node_of_graph_node = _match_nodes(graph_positions, our_positions, used, radius, result)
-    _score_segments(graph_segments, node_of_graph_node, curve_nodes, len(our_positions), result)
+    result: dict[str, Any] = dict.fromkeys(GRAPH_KEYS)
+    if graph is not None:
+        graph_positions, graph_segments = _read_graph(graph)
+        curve_nodes = np.asarray(network.curve_nodes, np.int64).reshape(-1, 2)
+        our_positions = np.asarray(network.node_positions, np.float64).reshape(-1, 3)
+        used = np.flatnonzero(np.bincount(curve_nodes.ravel(), minlength=len(our_positions)) > 0)
+        node_of_graph_node = _match_nodes(graph_positions, our_positions, used, radius, result)
+        _score_segments(graph_segments, node_of_graph_node, curve_nodes, len(our_positions), result)
     result["patch_system"] = system == PATCH_SYSTEM
-    keys = ("n_graph_patches", "n_patches", "n_matched_patches", "patch_precision", "patch_recall", "patch_f1")
-    result.update(dict.fromkeys(keys))
+    result.update(dict.fromkeys(PATCH_KEYS))
     if system == PATCH_SYSTEM:
         _score_patches(_our_patch_strokes(network, patches), cassie_patches, min_jaccard, result)
     return result

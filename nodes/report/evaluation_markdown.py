@@ -4,6 +4,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+from .cassie_markdown import cassie_markdown
+
 #: The issues' targets beside the summary (None: no target). Issue targets, not results.
 TARGETS: dict[str, str | None] = {
     "classification accuracy": None, "shape_ari": ">= 0.90", "junction_f1": ">= 0.90", "edge_f1": ">= 0.90",
@@ -26,6 +28,7 @@ METHODS: tuple[tuple[str, str, str], ...] = (
 )
 PAIRED = {"global cycles, no Scribbles (ours)": "global_cycles", "screened Poisson (open3d, depth 8)": "poisson",
           "ball pivoting (open3d)": "ball_pivoting", "alpha shape (open3d)": "alpha_shape"}
+LABELS = {name: label for label, name in PAIRED.items()}
 
 
 def _f(value: Any, digits: int = 3) -> str:
@@ -36,6 +39,35 @@ def _f(value: Any, digits: int = 3) -> str:
 
 def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
     return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header), *("| " + " | ".join(r) + " |" for r in rows)]
+
+
+def _cassie_tuning_section(tuning: dict[str, Any] | None) -> list[str]:
+    lines = ["", "## 6. The CASSIE tuning set (real sketches against CASSIE's structure)", ""]
+    if tuning is None:
+        return [*lines, "The CASSIE tuning set was not found; section skipped."]
+    return [*lines, (f"`{tuning['directory']}`, {tuning['n_sketches']} sketches reconstructed like `s2s reconstruct`. "
+                     "Nodes (ours: junctions and free ends) matched one-to-one within 2 cm; a graph segment is found "
+                     "when a chain of our curves (through degree-2 nodes matching no graph node) joins its two "
+                     "matched nodes; patches (Patch system only) as sets of source strokes, Jaccard >= 0.5, "
+                     "one-to-one."), "", cassie_markdown(tuning)]
+
+
+def _real_variant_section(section: dict[str, Any] | None) -> list[str]:
+    if section is None:
+        return []
+    lines = ["", f"## 7. Dataset variant {section['name']} (simulator calibrated on real strokes)", ""]
+    if not section["built"]:
+        return [*lines, f"Not built in this store; section skipped. Build it with `{section['build']}`."]
+    summary = section["summary"]
+    values = {"classification accuracy": summary["classification"]["accuracy"],
+              **{k: summary[k] for k in TARGETS if k in summary}}
+    lines += [f"{section['n_sketches']} sketches, run `{section['run_id']}`.", ""]
+    lines += _table(["score", "value"], [[k, _f(v, 4 if k == "chamfer" else 3)] for k, v in values.items()])
+    lines += ["", "Baselines on the same sketches:", ""]
+    lines += _table(["method", "Chamfer", "F@1%"],
+                    [[LABELS.get(name, name), _f(b["chamfer"], 4), _f(b["fscore_1pct"])]
+                     for name, b in summary["baselines"].items()])
+    return lines
 
 
 def evaluation_markdown(report: dict[str, Any], *, classifier_tables: str | None, plots: Sequence[str],
@@ -116,16 +148,19 @@ def evaluation_markdown(report: dict[str, Any], *, classifier_tables: str | None
                       *(f"{p[s]:.1f} / {o[s]:.2f} ({_f(q[s], 1)}×)" for s in ("i", "ii", "iii", "iv"))])
     lines += _table(["sketch", "scale m (paper / ours)", "strokes", "(i) s paper / ours (ratio)", "(ii)", "(iii)",
                      "(iv)"], rrows)
-    lines += ["", "## 5. The CASSIE sample (real sketches, all strokes Shape for the network)", ""]
+    lines += ["", "## 5. The CASSIE sample (real sketches, reconstructed like `s2s reconstruct`)", ""]
     cassie = report["cassie"]
     if cassie is None:
         lines.append("The CASSIE sample was not found; section skipped.")
     else:
         lines += _table(["sketch", "strokes", "classified Shape", "curves", "junctions", "graph junctions",
-                         "junction recall (2 cm)", "node recall"],
+                         "junction recall (2 cm)", "by any node", "node F1", "segment F1", "patch F1"],
                         [[r["sketch"], str(r["strokes"]), f"{r['classified_shape']} ({100 * r['shape_share']:.0f} %)",
                           str(r["curves"]), str(r["junctions"]), str(r.get("n_graph_junctions", "–")),
-                          _f(r.get("junction_recall")), _f(r.get("node_recall"))] for r in cassie["sketches"]])
+                          _f(r.get("junction_recall")), _f(r.get("junction_recall_any_node")), _f(r.get("node_f1")),
+                          _f(r.get("segment_f1")), _f(r.get("patch_f1"))] for r in cassie["sketches"]])
+    lines += _cassie_tuning_section(report.get("cassie_tuning"))
+    lines += _real_variant_section(report.get("real_variant"))
     if plots:
         lines += ["", "## Plots", "", *(f"![{name}]({name})" for name in plots)]
     return "\n".join(lines) + "\n"

@@ -140,6 +140,14 @@ def test_patches_are_scored_only_for_patch_system_sketches():
     assert r["patch_system"] is True and (r["patch_precision"], r["patch_recall"], r["patch_f1"]) == (0.0, 0.0, 0.0)
 
 
+def test_without_a_graph_only_the_patches_are_scored():
+    net = _network(CORNERS, [[0, 1], [1, 2], [2, 3], [3, 0]])
+    r = evaluate_cassie_structure(net, _patches([[0, 1, 2, 3]]), None, _raw([[0, 1, 2, 3]]))
+    assert r["node_f1"] is None and r["segment_f1"] is None and r["n_graph_nodes"] is None
+    assert r["patch_f1"] == 1.0
+    assert evaluate_cassie_structure(net, NO_PATCHES, None, None)["patch_f1"] is None
+
+
 def test_an_empty_network_scores_zero():
     empty = _network(np.zeros((0, 3)), np.zeros((0, 2)))
     r = evaluate_cassie_structure(empty, NO_PATCHES, _graph(), None)

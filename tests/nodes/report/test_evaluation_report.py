@@ -33,8 +33,26 @@ def report():
                                   "ratio": {s: round(paper[s] / seconds[s], 1) for s in seconds}}]},
         "cassie": {"sketches": [{"sketch": "c1", "strokes": 4, "classified_shape": 3, "shape_share": 0.75,
                                  "curves": 2, "junctions": 1, "n_graph_junctions": 2, "junction_recall": 0.5,
-                                 "node_recall": 1.0}]},
+                                 "junction_recall_any_node": 1.0, "node_f1": 0.8, "segment_f1": 0.6,
+                                 "patch_f1": None}]},
+        "cassie_tuning": {"directory": "tuning", "n_sketches": 2, "n_with_graph": 2, "n_patch_system": 1,
+                          "sketches": [{"sketch": "01-1-1", "strokes": 10, "curves": 8, **TUNING_ARMATURE},
+                                       {"sketch": "01-2-1", "strokes": 12, "curves": 9, **TUNING_PATCH}],
+                          "mean": {"node_precision": 0.75, "node_recall": 0.5, "node_f1": 0.6,
+                                   "segment_precision": 0.5, "segment_recall": 0.25, "segment_f1": 1 / 3,
+                                   "patch_precision": 1.0, "patch_recall": 0.5, "patch_f1": 2 / 3}},
+        "real_variant": {"name": "mrsketch47-real", "build": "s2s dataset build --name mrsketch47-real --noise real",
+                         "built": True, "run_id": "R2", "n_sketches": 2,
+                         "summary": {**summary, "baselines": {"poisson": {"chamfer": 0.0123, "fscore_1pct": 0.5}}}},
     }
+
+
+TUNING_ARMATURE = {"node_precision": 1.0, "node_recall": 0.5, "node_f1": 2 / 3, "n_nodes": 4, "n_graph_nodes": 8,
+                   "segment_precision": 0.5, "segment_recall": 0.25, "segment_f1": 1 / 3, "n_chains": 4,
+                   "n_graph_segments": 8, "patch_precision": None, "patch_recall": None, "patch_f1": None,
+                   "n_patches": None, "n_graph_patches": None}
+TUNING_PATCH = {**TUNING_ARMATURE, "patch_precision": 1.0, "patch_recall": 0.5, "patch_f1": 2 / 3, "n_patches": 1,
+                "n_graph_patches": 2}
 
 
 def test_markdown_has_every_section_with_the_reports_figures(report):
@@ -45,7 +63,12 @@ def test_markdown_has_every_section_with_the_reports_figures(report):
     assert "RELEVANCE-AND-ABLATION" in text
     assert "| chamfer | 0.0150 | <= 0.005 |" in text  # the mean of 0.01 and 0.02
     assert "| S0 | 3.2 / 2.0 | 28 / 10 | 4.4 / 0.50 (8.8×)" in text
-    assert "| c1 | 4 | 3 (75 %) |" in text
+    assert "| c1 | 4 | 3 (75 %) | 2 | 1 | 2 | 0.500 | 1.000 | 0.800 | 0.600 | – |" in text
+    assert "## 6. The CASSIE tuning set" in text
+    assert "| 01-1-1 | 10 | 8 | 1.000 / 0.500 / **0.667** (4, 8) | 0.500 / 0.250 / **0.333** (4, 8) | – |" in text
+    assert "| 01-2-1 | 12 | 9 |" in text and "| 1.000 / 0.500 / **0.667** (1, 2) |" in text
+    assert "| **mean** (2 with a graph; patches: 1 Patch sketches) | | | 0.750 / 0.500 / **0.600** |" in text
+    assert "## 7. Dataset variant mrsketch47-real" in text and "| screened Poisson (open3d, depth 8) | 0.0123 | 0.500 |" in text
     assert "Means by mode:" in text and "| cube | 1 |" in text
 
 
@@ -56,7 +79,18 @@ def test_summary_only_is_the_summary_table(report):
 
 def test_missing_cassie_sample_is_said(report):
     report["cassie"] = None
-    assert "The CASSIE sample was not found" in evaluation_markdown(report, classifier_tables=None, plots=[])
+    report["cassie_tuning"] = None
+    text = evaluation_markdown(report, classifier_tables=None, plots=[])
+    assert "The CASSIE sample was not found" in text and "The CASSIE tuning set was not found" in text
+
+
+def test_an_unbuilt_variant_says_how_to_build_it(report):
+    report["real_variant"] = {"name": "mrsketch47-real", "built": False,
+                              "build": "s2s dataset build --name mrsketch47-real --noise real"}
+    text = evaluation_markdown(report, classifier_tables=None, plots=[])
+    assert ("Not built in this store; section skipped. Build it with "
+            "`s2s dataset build --name mrsketch47-real --noise real`.") in text
+    assert "Baselines on the same sketches:" not in text
 
 
 def test_plots_are_pngs_and_repeat_byte_for_byte(report):

@@ -112,10 +112,11 @@ def build_report(store: Store, record: dict[str, Any], cassie: dict[str, Any] | 
     }
 
 
-def real_variant_section(args: argparse.Namespace, store: Store, *, progress: bool = False) -> dict[str, Any]:
+def real_variant_section(args: argparse.Namespace, store: Store, *, overrides: dict[str, dict[str, Any]] | None = None,
+                         progress: bool = False) -> dict[str, Any]:
     """The main scores of the dataset variant :data:`REAL_VARIANT` when it is built in *store*
-    (its evaluation computed, or read from the cache, with the same ``--set`` / ``--params``);
-    otherwise ``built`` False and the command that builds it."""
+    (its evaluation computed, or read from the cache, with the dataset job's *overrides*, by
+    default ``--set`` / ``--params``); otherwise ``built`` False and the command that builds it."""
     from .cli_classifier import _run_targets
 
     section: dict[str, Any] = {"name": REAL_VARIANT, "build": REAL_VARIANT_BUILD}
@@ -123,7 +124,7 @@ def real_variant_section(args: argparse.Namespace, store: Store, *, progress: bo
     if variant is None:
         return {**section, "built": False}
     _, record = _run_targets(argparse.Namespace(**{**vars(args), "dataset": REAL_VARIANT}), ("evaluation",),
-                             progress=progress)
+                             progress=progress, overrides=overrides)
     evaluation = _artifact(store, record, "*", "evaluation")
     return {**section, "built": True, "variant": variant, "run_id": record["run_id"],
             "n_sketches": len(evaluation["sketches"]), "summary": scores_summary(evaluation)}
@@ -134,20 +135,22 @@ def evaluate(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, bytes]
     from nodes.report.evaluation_plots import evaluation_plots
 
     from .cli_classifier import _run_targets, report_markdown
-    from .cli_network import cassie_networks, cassie_summary
+    from .cli_network import cassie_networks, cassie_summary, split_overrides
 
-    store, record = _run_targets(args, REPORT_TARGETS, progress=not args.json)
+    dataset_overrides, cassie_overrides = split_overrides(args)  # the method's --set for the CASSIE sketches too
+    store, record = _run_targets(args, REPORT_TARGETS, progress=not args.json, overrides=dataset_overrides)
     classifier = next(e["outputs"]["classifier"] for e in record["executions"] if "classifier" in e["outputs"])
     cassie = cassie_record = tuning = None
     if (Path(args.cassie) / "sketch_history").is_dir():
         cassie, cassie_record = cassie_networks(store, classifier, directory=Path(args.cassie),
-                                                scheduler=_scheduler(args))
+                                                overrides=cassie_overrides, scheduler=_scheduler(args))
     if (Path(args.cassie_tuning) / "sketch_history").is_dir():
         scores, tuning_record = cassie_networks(store, classifier, directory=Path(args.cassie_tuning),
-                                                scheduler=_scheduler(args))
+                                                overrides=cassie_overrides, scheduler=_scheduler(args))
         tuning = {**cassie_summary(scores), "directory": str(args.cassie_tuning), "run_id": tuning_record["run_id"]}
     report = build_report(store, record, cassie, cassie_record, _variant(store, args.dataset), cassie_tuning=tuning,
-                          real_variant=real_variant_section(args, store, progress=not args.json))
+                          real_variant=real_variant_section(args, store, overrides=dataset_overrides,
+                                                            progress=not args.json))
     tables = report_markdown(_artifact(store, record, "*", "relevance"), _artifact(store, record, "*", "ablation"))
     return report, evaluation_plots(report), tables
 

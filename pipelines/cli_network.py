@@ -85,10 +85,11 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def cassie_networks(store: Store, classifier: str, *, directory: Path = CASSIE_DEFAULT, radius: float = 0.02,
-                    only: tuple[str, ...] = (), scheduler: Any = None,
-                    progress: bool = False) -> tuple[dict[str, Any], dict[str, Any]]:
+                    only: tuple[str, ...] = (), overrides: dict[str, dict[str, Any]] | None = None,
+                    scheduler: Any = None, progress: bool = False) -> tuple[dict[str, Any], dict[str, Any]]:
     """Run the (cached) ``cassie`` job: every sketch of *directory* (or the stems *only*) with
-    *classifier* (a content hash).
+    *classifier* (a content hash) and the parameter *overrides* of its nodes (see
+    :func:`split_overrides`).
 
     Returns the ``cassie_scores`` artifact (rows with counts, Shape strokes by our classifier and,
     where a ``sketch_graph`` exists, junction recall and node / segment scores within *radius*;
@@ -96,14 +97,32 @@ def cassie_networks(store: Store, classifier: str, *, directory: Path = CASSIE_D
     """
     from .cassie import cassie_job
 
-    overrides = {"items": {"directory": str(directory), "classifier": classifier, "only": tuple(only)},
-                 "evaluate_cassie": {"radius": radius}, "evaluate_cassie_structure": {"radius": radius}}
-    record = run(cassie_job(), store, overrides, scheduler=scheduler, progress=progress)
+    merged = {name: dict(params) for name, params in (overrides or {}).items()}
+    for name, params in (("evaluate_cassie", {"radius": radius}), ("evaluate_cassie_structure", {"radius": radius}),
+                         ("items", {"directory": str(directory), "classifier": classifier, "only": tuple(only)})):
+        merged.setdefault(name, {}).update(params)
+    record = run(cassie_job(), store, merged, scheduler=scheduler, progress=progress)
     failed = [e for e in record["executions"] if e["status"] == "failed"]
     if failed:
         raise S2SError(f"CASSIE: {len(failed)} executions failed, first {failed[0]['item']}/{failed[0]['node']}: "
                        f"{failed[0]['error']}")
     return _artifact(store, record, "*", "cassie_scores"), record
+
+
+def split_overrides(args: argparse.Namespace) -> tuple[dict[str, dict[str, Any]], dict[str, dict[str, Any]]]:
+    """``--set`` / ``--params`` split between the dataset job (whose classifier types the strokes)
+    and the ``cassie`` job: a method stage's parameters go to both, ``items`` to the dataset job
+    (the command sets the CASSIE job's), the CASSIE scoring nodes' to the CASSIE job only."""
+    from s2s_graph.params import overrides_from
+
+    from .cassie import cassie_job
+
+    user = overrides_from(args.sets, args.params)
+    cassie_nodes = set(cassie_job().pipeline.nodes)
+    dataset_nodes = set(dataset_job().pipeline.nodes)
+    dataset = {n: p for n, p in user.items() if n not in cassie_nodes or n in dataset_nodes}
+    cassie = {n: p for n, p in user.items() if n in cassie_nodes}
+    return dataset, cassie
 
 
 def dataset_classifier(args: argparse.Namespace, *, progress: bool = False,
@@ -140,10 +159,11 @@ def cassie_summary(scores: dict[str, Any], seconds: dict[str, float] | None = No
 def cmd_cassie(args: argparse.Namespace) -> int:
     from nodes.report.cassie_markdown import cassie_markdown
 
-    store, classifier = dataset_classifier(args)
+    dataset_overrides, cassie_overrides = split_overrides(args)
+    store, classifier = dataset_classifier(args, overrides=dataset_overrides)
     only = tuple(s for s in args.only.split(",") if s) if args.only else ()
     scores, record = cassie_networks(store, classifier, directory=Path(args.directory), radius=args.radius, only=only,
-                                     scheduler=_scheduler(args))
+                                     overrides=cassie_overrides, scheduler=_scheduler(args))
     per_item: dict[str, float] = {}
     for (item, _), s in compute_seconds(store, record).items():
         per_item[item] = per_item.get(item, 0.0) + s

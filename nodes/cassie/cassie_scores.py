@@ -7,8 +7,8 @@ from typing import Any
 import numpy as np
 
 #: Means over the sketches with a sketch graph.
-GRAPH_MEANS = ("junction_recall", "junction_recall_any_node", "node_precision", "node_recall", "node_f1", "segment_precision", "segment_recall",
-               "segment_f1")
+GRAPH_MEANS = ("junction_recall", "junction_recall_any_node", "node_precision", "node_recall", "node_f1",
+               "segment_precision", "segment_recall", "segment_f1")
 #: Means over the Patch-system sketches.
 PATCH_MEANS = ("patch_precision", "patch_recall", "patch_f1")
 

@@ -76,8 +76,7 @@ def evaluate_cassie(
         raise ValueError(f"sketch {sketch.sketch_id}: expected a CASSIE sketch_graph JSON with nodes[].position and "
                          f"nodes[].neighbor_edges, got {type(exc).__name__}: {exc}") from exc
     recall = graph_junction_recall(curve_network, positions, degree, radius=radius)
-    # "node_recall" there counts graph junctions near any of our nodes; the row's node scores are
-    # evaluate_cassie_structure's, over all graph nodes
+    # renamed: the row's node_recall is evaluate_cassie_structure's (over every graph node)
     recall["junction_recall_any_node"] = recall.pop("node_recall")
     row.update(recall)
     return row

@@ -29,6 +29,7 @@ def evaluate_cassie_structure(
     *,
     radius: float = 0.02,
     min_jaccard: float = 0.5,
+    final_patches_only: bool = False,
 ) -> dict[str, Any]:
     """Node, segment and patch precision, recall and F1 of one reconstruction against CASSIE's.
 
@@ -52,6 +53,10 @@ def evaluate_cassie_structure(
     deduplicated by stroke set (CASSIE re-creates patches after edits). A pair counts when
     its Jaccard index is ≥ *min_jaccard*; pairs are one-to-one (the most pairs, then the
     largest total Jaccard). Precision = matched / our patches, recall = matched / CASSIE's.
+    ``allCreatedPatches`` lists every patch ever created, also those bordered by strokes
+    deleted later (CASSIE removes such patches itself but records only manual deletions);
+    *final_patches_only* keeps the patches whose strokes are all in the final sketch (the
+    graph's ``strokes[].id``).
 
     A fraction whose denominator is empty is 0. Without a graph (a freehand sketch) the
     node and segment figures are None.
@@ -71,6 +76,9 @@ def evaluate_cassie_structure(
         Node matching distance; > 0.
     min_jaccard : float, default 0.5
         Smallest Jaccard index of a matched patch pair; in (0, 1].
+    final_patches_only : bool, default False
+        Score against the patches of the final sketch's strokes only (needs *graph*); by
+        default every created patch counts.
 
     Returns
     -------
@@ -86,14 +94,21 @@ def evaluate_cassie_structure(
     Raises
     ------
     ValueError
-        Parameters out of range, patches referring to curves *network* does not have, or
-        a graph / raw_data file that is not CASSIE's JSON.
+        Parameters out of range, patches referring to curves *network* does not have, a
+        graph / raw_data file that is not CASSIE's JSON, or *final_patches_only* without a
+        graph.
     """
     if not (np.isfinite(radius) and radius > 0):
         raise ValueError(f"expected radius > 0 metres, got {radius}")
     if not (np.isfinite(min_jaccard) and 0 < min_jaccard <= 1):
         raise ValueError(f"expected min_jaccard in (0, 1], got {min_jaccard}")
     system, cassie_patches = _read_patches(raw_data)
+    if final_patches_only and system == PATCH_SYSTEM:
+        if graph is None:
+            raise ValueError("expected a sketch graph (its strokes are the final sketch's) with "
+                             "final_patches_only, got None")
+        final = _final_strokes(graph)
+        cassie_patches = [p for p in cassie_patches if p <= final]
     result: dict[str, Any] = dict.fromkeys(GRAPH_KEYS)
     if graph is not None:
         graph_positions, graph_segments = _read_graph(graph)
@@ -129,6 +144,15 @@ def _read_graph(graph: bytes) -> tuple[np.ndarray, np.ndarray]:
     renumber = np.full(len(ids), -1, np.int64)
     renumber[ends] = np.arange(len(ends))
     return positions[ends], renumber[segments]
+
+
+def _final_strokes(graph: bytes) -> frozenset[int]:
+    """Ids of the strokes of the final sketch: the graph's ``strokes[].id``."""
+    try:
+        return frozenset(int(stroke["id"]) for stroke in json.loads(graph)["strokes"])
+    except (ValueError, KeyError, TypeError) as exc:
+        raise ValueError(f"expected a CASSIE sketch_graph JSON with strokes[].id, got {type(exc).__name__}: {exc}") \
+            from exc
 
 
 def _read_patches(raw_data: bytes | None) -> tuple[int | None, list[frozenset[int]]]:

@@ -7,6 +7,7 @@ from typing import Any
 GROUPS: tuple[tuple[str, str, str], ...] = (("node", "n_nodes", "n_graph_nodes"),
                                             ("segment", "n_chains", "n_graph_segments"),
                                             ("patch", "n_patches", "n_graph_patches"))
+PLURAL = {"node": "nodes", "segment": "segments", "patch": "patches"}
 MEASURES = ("precision", "recall", "f1")
 
 
@@ -32,7 +33,7 @@ def cassie_markdown(summary: dict[str, Any]) -> str:
     str
         A markdown table (no trailing newline); "–" where a sketch has no such score.
     """
-    header = ["sketch", "strokes", "curves", *(f"{g}s P / R / **F1** (ours, CASSIE's)" for g, _, _ in GROUPS)]
+    header = ["sketch", "strokes", "curves", *(f"{PLURAL[g]} P / R / **F1** (ours, CASSIE's)" for g, _, _ in GROUPS)]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for r in summary["sketches"]:
         cells = []

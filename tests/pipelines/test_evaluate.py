@@ -31,8 +31,9 @@ def evaluated(tmp_path_factory):
     from s2s_graph.cli import main
 
     tmp = tmp_path_factory.mktemp("evaluate")
+    # the CASSIE sample stands in for the tuning set: the same job, its artifacts already computed for section 5
     args = ["evaluate", "--store", str(tmp / "store"), "-o", str(tmp / "reports"), "--quiet", "--json",
-            "--scheduler", "processes", "--workers", "2", *SIX_SETS]
+            "--scheduler", "processes", "--workers", "2", "--cassie-tuning", str(CASSIE), *SIX_SETS]
     assert main(args) == 0
     return tmp, args
 
@@ -55,6 +56,14 @@ def test_report_files_and_summary_keys(evaluated, capsys):
                ("scores_by_mode.png", "surfaces_vs_baselines.png", "chamfer_per_sketch.png", "runtimes_vs_paper.png"))
     if (CASSIE / "sketch_history").is_dir():
         assert len(report["cassie"]["sketches"]) == 3
+        tuning = report["cassie_tuning"]
+        assert tuning["n_sketches"] == 3 and (tuning["n_with_graph"], tuning["n_patch_system"]) == (2, 1)
+        assert "## 6. The CASSIE tuning set" in text and "| 03-2-1 |" in text.split("## 6.")[1]
+    else:
+        assert report["cassie_tuning"] is None and "The CASSIE tuning set was not found" in text
+    # the calibrated variant is not built in this store: its section says how to build it
+    assert report["real_variant"]["built"] is False
+    assert "Build it with `s2s dataset build --name mrsketch47-real --noise real`." in text
     # a second evaluate is served from the cache: its dataset run computed nothing, same report
     capsys.readouterr()
     assert main(args) == 0

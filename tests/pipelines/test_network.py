@@ -134,11 +134,17 @@ def test_network_cassie_cli_on_two_tuning_sketches(built, capsys):
     assert rows["01-2-2"]["n_graph_patches"] > 0 and rows["04-1-1"]["patch_f1"] is None
     assert out["mean"]["patch_f1"] == rows["01-2-2"]["patch_f1"]
     for group in ("node", "segment"):
-        assert out["mean"][f"{group}_f1"] == pytest.approx((rows["01-2-2"][f"{group}_f1"] + rows["04-1-1"][f"{group}_f1"]) / 2)
+        both = (rows["01-2-2"][f"{group}_f1"] + rows["04-1-1"][f"{group}_f1"]) / 2
+        assert out["mean"][f"{group}_f1"] == pytest.approx(both)
     assert all(r["seconds"] >= 0 for r in rows.values())
     assert main(base) == 0
     text = capsys.readouterr().out
     assert "| 04-1-1 |" in text and "| **mean** (2 with a graph; patches: 1 Patch sketches) |" in text
+    # a scoring parameter goes to the CASSIE job alone: CASSIE's patches of deleted strokes left out
+    assert main([*base, "--json", "--set", "evaluate_cassie_structure.final_patches_only=true"]) == 0
+    final = {r["sketch"]: r for r in json.loads(capsys.readouterr().out)["sketches"]}["01-2-2"]
+    assert 0 < final["n_graph_patches"] < rows["01-2-2"]["n_graph_patches"]
+    assert 0 <= final["patch_recall"] <= 1 and final["n_matched_patches"] <= final["n_graph_patches"]
 
 
 def test_network_report_cli_prints_the_table(built, capsys):

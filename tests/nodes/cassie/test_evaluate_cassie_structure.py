@@ -132,6 +132,16 @@ def test_a_jaccard_of_exactly_the_threshold_matches_and_holes_add_their_strokes(
     assert holed["n_matched_patches"] == 1  # {1} plus the hole's {3, 4} equals CASSIE's set
 
 
+def test_final_patches_only_drops_patches_bordered_by_deleted_strokes():
+    net = _network(CORNERS, [[0, 1], [1, 2], [2, 3], [3, 0]], strokes=[[1], [2], [3], [4]])
+    graph = _graph({**SQUARE, "strokes": [{"id": k, "segments": []} for k in (1, 2, 3, 4)]})
+    raw = _raw([[1, 2, 3, 4], [1, 2, 9]])  # stroke 9 was deleted: no longer in the graph's strokes
+    every = evaluate_cassie_structure(net, _patches([[0, 1, 2, 3]]), graph, raw)
+    final = evaluate_cassie_structure(net, _patches([[0, 1, 2, 3]]), graph, raw, final_patches_only=True)
+    assert (every["n_graph_patches"], every["patch_recall"]) == (2, 0.5)
+    assert (final["n_graph_patches"], final["patch_recall"], final["patch_f1"]) == (1, 1.0, 1.0)
+
+
 def test_patches_are_scored_only_for_patch_system_sketches():
     net = _network(CORNERS, [[0, 1], [1, 2], [2, 3], [3, 0]])
     r = evaluate_cassie_structure(net, _patches([[0, 1, 2, 3]]), _graph(), _raw([[0, 1, 2, 3]], system=1))
@@ -183,6 +193,8 @@ SQUARE_NET = _network(CORNERS, [[0, 1], [1, 2], [2, 3], [3, 0]])
     ({}, _graph(), json.dumps({"sketchSystem": 2, "allCreatedPatches": [{"id": 0}]}).encode(), NO_PATCHES,
      r"allCreatedPatches\[\]\.strokesID, got KeyError"),
     ({}, _graph(), _raw([[1]]), _patches([[0, 7]]), r"expected patch boundary curves in 0\.\.3, got 7"),
+    ({"final_patches_only": True}, None, _raw([[1]]), NO_PATCHES, r"expected a sketch graph .* got None"),
+    ({"final_patches_only": True}, _graph(), _raw([[1]]), NO_PATCHES, r"with strokes\[\]\.id, got KeyError"),
 ])
 def test_invalid_inputs(kwargs, graph, raw, patches, match):
     with pytest.raises(ValueError, match=match):

@@ -125,3 +125,26 @@ def test_sweeping_discover_cycles_reuses_everything_upstream(evaluated):
     again = sweep(job, store, swept, base, progress=False, targets=("surface_scores",))
     assert [r["computed"] for r in again] == [0, 0]
     assert [r["metrics"]["face_f1"] for r in again] == [r["metrics"]["face_f1"] for r in rows]
+
+
+def test_a_built_real_variant_gets_its_section(evaluated, capsys):
+    """A variant record named mrsketch47-real with the default settings stands in for the calibrated
+    one: its section is the main run's scores (every artifact cached), not the build hint."""
+    from s2s_graph.cli import main
+
+    tmp, args = evaluated
+    store = Store(str(tmp / "store"))
+    store.write_bytes(store.path("datasets", "mrsketch47-real.json"),
+                      json.dumps({"name": "mrsketch47-real", "seed": 0, "noise_scale": 1.0}).encode())
+    try:
+        assert main(args) == 0
+        report = json.loads((tmp / "reports" / "report.json").read_text())
+        section = report["real_variant"]
+        assert section["built"] is True and section["n_sketches"] == len(SIX)
+        assert section["summary"]["junction_f1"] == report["summary"]["junction_f1"]
+        assert section["summary"]["baselines"]["poisson"] == report["summary"]["baselines"]["poisson"]
+        assert store.read_run(section["run_id"])["summary"]["computed"] == 0
+        text = (tmp / "reports" / "report.md").read_text()
+        assert "## 7. Dataset variant mrsketch47-real" in text and "Not built in this store" not in text
+    finally:
+        store.remove(store.path("datasets", "mrsketch47-real.json"))

@@ -22,7 +22,8 @@ def _usable(values: np.ndarray) -> np.ndarray:
     return np.isfinite(values) & (np.abs(values) <= _FEATURE_LIMIT)
 
 
-def classify_strokes(features: FeatureTable, classifier: StrokeClassifier) -> StrokeTypes:
+def classify_strokes(features: FeatureTable, classifier: StrokeClassifier, *,
+                     fallback_min_scribble_share: float = 0.1) -> StrokeTypes:
     """Predicted type and Shape probability of every stroke.
 
     A sketch the classifier was trained on is classified by its fold's model, which never
@@ -32,12 +33,25 @@ def classify_strokes(features: FeatureTable, classifier: StrokeClassifier) -> St
     with a missing value does too (a value beyond ±1e20, from degenerate input such as timestamps
     1e300 s apart, counts as missing). Missing inputs are never filled in.
 
+    The GEO-only model is far weaker than the paper's model (it sees neither speed, time nor
+    colour), and it mistakes some Shape strokes for Scribbles on any sketch. So on a sketch whose
+    every stroke goes to it, a Scribble share below ``fallback_min_scribble_share`` is read as
+    those mistakes, not as faces being marked: such a sketch is all Shape strokes (the
+    sources without stylus data, CASSIE, ``.curves``, OBJ, draw curves only). Sketches with
+    stylus and time data never take this rule.
+
     Parameters
     ----------
     features : FeatureTable
         The sketch's stroke features.
     classifier : StrokeClassifier
         From :func:`~nodes.classify.train_classifier.train_classifier`.
+    fallback_min_scribble_share : float, default 0.1, in [0, 1]
+        On a sketch classified wholly by the fallback model, fewer Scribble strokes than this
+        share of its strokes are typed Shape (0 turns the rule off). The default sits above the
+        fallback model's own Shape-as-Scribble error on the simulated dataset's cross-fitted folds
+        (a few per cent), so a scribble-free sketch is not given stray Scribbles, while a sketch
+        whose faces are marked keeps them.
 
     Returns
     -------
@@ -46,8 +60,11 @@ def classify_strokes(features: FeatureTable, classifier: StrokeClassifier) -> St
     Raises
     ------
     ValueError
-        A stroke lacks a feature of the fallback model too (named with its stroke id).
+        A stroke lacks a feature of the fallback model too (named with its stroke id), or
+        ``fallback_min_scribble_share`` is outside [0, 1].
     """
+    if not 0.0 <= fallback_min_scribble_share <= 1.0:
+        raise ValueError(f"expected fallback_min_scribble_share in [0, 1], got {fallback_min_scribble_share}")
     main = _columns(features, classifier.features)
     geo = _columns(features, classifier.fallback_features)
     absent = [f for f, col in zip(classifier.features, main.T) if not _usable(col).any()]
@@ -70,15 +87,21 @@ def classify_strokes(features: FeatureTable, classifier: StrokeClassifier) -> St
             column = list(estimator.classes_).index(SHAPE)
             p_shape[rows] = estimator.predict_proba(X[rows])[:, column]
             description = description or description_k
+    predicted = (p_shape > 0.5).astype(np.int8)
     if absent:
         reason = f"the sketch lacks {absent}: every stroke classified with the {classifier.fallback_subset} model"
+        scribbles = int(np.sum(predicted == 0))
+        if 0 < scribbles < fallback_min_scribble_share * features.n_strokes:
+            predicted[:] = 1
+            reason += (f"; its {scribbles} Scribble strokes (under {fallback_min_scribble_share:g} of the strokes) "
+                       "are typed Shape")
     elif use_fallback.any():
         reason = f"{int(use_fallback.sum())} strokes lack a value of {list(classifier.features)}"
     else:
         reason = ""
     return StrokeTypes(
         stroke_id=np.asarray(features.stroke_id, np.int64).copy(),
-        predicted=(p_shape > 0.5).astype(np.int8),
+        predicted=predicted,
         p_shape=p_shape, fallback=use_fallback, model=description, features=classifier.features,
         fallback_features=classifier.fallback_features, reason=reason, training_hash=classifier.training_hash,
     )

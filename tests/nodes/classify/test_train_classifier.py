@@ -99,3 +99,37 @@ def test_missing_geo_values_are_an_error_naming_the_stroke(classifier):
 def test_rejects(tables, relevance, kwargs, match):
     with pytest.raises(ValueError, match=match):
         train_classifier(training_set(tables), relevance, **{**SMALL, **kwargs})
+
+
+NO_STYLUS = ("AvgSpeed", "Duration", "ColorShift", "AvgPressure")
+
+
+def _stray_scribbles(classifier, seed):
+    """A sketch without stylus data whose GEO predictions hold some, but few, Scribble strokes."""
+    table = _without(make_table(np.random.default_rng(seed)), NO_STYLUS)
+    types = classify_strokes(table, classifier, fallback_min_scribble_share=0.0)
+    return table, int(np.sum(types.predicted == 0))
+
+
+def test_a_few_scribbles_on_a_fallback_sketch_are_typed_shape(classifier):
+    table, scribbles = _stray_scribbles(classifier, 5)
+    assert 0 < scribbles < table.n_strokes
+    share = scribbles / table.n_strokes
+    below = classify_strokes(table, classifier, fallback_min_scribble_share=min(1.0, share + 0.01))
+    assert (below.predicted == 1).all() and f"its {scribbles} Scribble strokes" in below.reason
+    at = classify_strokes(table, classifier, fallback_min_scribble_share=share)
+    assert int(np.sum(at.predicted == 0)) == scribbles  # the rule takes strictly fewer
+
+
+def test_the_scribble_share_rule_leaves_sketches_with_stylus_data_alone(classifier):
+    new = make_table(np.random.default_rng(99))
+    plain = classify_strokes(new, classifier, fallback_min_scribble_share=0.0)
+    ruled = classify_strokes(new, classifier, fallback_min_scribble_share=1.0)
+    assert (plain.predicted == 0).any()
+    np.testing.assert_array_equal(plain.predicted, ruled.predicted)
+
+
+@pytest.mark.parametrize("share", [-0.1, 1.5, float("nan")])
+def test_rejects_a_scribble_share_outside_0_1(classifier, tables, share):
+    with pytest.raises(ValueError, match=r"expected fallback_min_scribble_share in \[0, 1\], got"):
+        classify_strokes(tables["S02"], classifier, fallback_min_scribble_share=share)

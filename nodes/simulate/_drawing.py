@@ -9,6 +9,7 @@ from scipy.stats import norm
 
 from nodes.canvas.canvas_point import canvas_point
 from nodes.canvas.cast_onto_canvas import cast_onto_canvas
+from nodes.canvas.quantise import quantise
 from nodes.tolerance import ZERO_LENGTH
 
 from .blueprint import Canvas
@@ -59,7 +60,7 @@ def place_camera(points: np.ndarray, normals: np.ndarray, rng: np.random.Generat
     sideways, upwards = rng.uniform(-0.35, 0.35, 2)
     direction = n + side * np.tan(sideways) + up * np.tan(upwards)
     direction /= np.linalg.norm(direction)
-    return centre + direction * scale * rng.uniform(1.2, 2.0)
+    return quantise(centre + direction * scale * rng.uniform(1.2, 2.0))
 
 
 def draw_on_canvas(
@@ -81,6 +82,7 @@ def draw_on_canvas(
     off the canvas; None if fewer than 2 remain.
     """
     targets, target_normals = canvas_point(uv, home.type, home.transform, cube_side=cube_side[0], cube_sign=cube_side[1])
+    targets, target_normals = quantise(targets), quantise(target_normals)  # machine-independent (nodes.canvas.quantise)
     best = None
     for _ in range(VIEW_ATTEMPTS):
         camera = place_camera(targets, target_normals, rng, scale)
@@ -100,7 +102,7 @@ def draw_on_canvas(
     _, camera, points, normals, hit = best
     if hit.sum() < 2:
         return None
-    return DrawnStroke(points[hit], normals[hit], timestamps[hit], camera, look_at(camera, targets.mean(axis=0)),
+    return DrawnStroke(points[hit], normals[hit], timestamps[hit], camera, quantise(look_at(camera, targets.mean(axis=0))),
                        canvas_id, drawn_on)
 
 

@@ -6,6 +6,7 @@ import shapely
 from shapely.geometry.polygon import orient
 
 from nodes.canvas.canvas_uv import canvas_uv
+from nodes.canvas.quantise import quantise
 from nodes.simulate.blueprint import Blueprint
 from nodes.simulate.face_side import face_side
 
@@ -16,7 +17,9 @@ def face_region(blueprint: Blueprint, face: int) -> shapely.Polygon:
     The outer boundary and each hole are the concatenated edge polylines of their cycles, each
     edge traversed in the direction the cycle runs through it. The exterior is counter-clockwise
     and the holes clockwise. A cube-canvas face is mapped on its side (:func:`face_side`)
-    directly, so points on the cube's edges do not make the side ambiguous.
+    directly, so points on the cube's edges do not make the side ambiguous. Coordinates are
+    rounded to :data:`nodes.canvas.quantise.QUANTUM`: shapely's choices on the polygon (which
+    sweep of a Scribble stays on the face) must not depend on the machine's last bits.
 
     Parameters
     ----------
@@ -48,8 +51,8 @@ def face_region(blueprint: Blueprint, face: int) -> shapely.Polygon:
         def to_uv(points: np.ndarray) -> np.ndarray:
             return canvas_uv(points, canvas.type, canvas.transform)
 
-    outer = to_uv(_ring(blueprint, spec.outer, face))
-    holes = [to_uv(_ring(blueprint, h, face)) for h in spec.holes]
+    outer = quantise(to_uv(_ring(blueprint, spec.outer, face)))
+    holes = [quantise(to_uv(_ring(blueprint, h, face))) for h in spec.holes]
     return orient(shapely.Polygon(outer, holes), 1.0)
 
 

@@ -5,8 +5,9 @@ import numpy as np
 
 from nodes.simulate.blueprint import Blueprint
 
-#: Largest distance (of the cube's unit size) of a face point from its cube side.
-_ON_SIDE = 1e-9
+#: Largest distance (of the cube's unit size) of a face point from its cube side (the blueprint
+#: is rounded to ``nodes.canvas.quantise.QUANTUM``, about 6e-8 m).
+_ON_SIDE = 1e-6
 
 
 def face_side(blueprint: Blueprint, face: int) -> tuple[int, float]:

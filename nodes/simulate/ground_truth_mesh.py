@@ -6,6 +6,7 @@ import shapely
 from scipy.spatial import Delaunay
 
 from nodes.canvas.canvas_point import canvas_point
+from nodes.canvas.quantise import quantise
 from nodes.simulate.blueprint import Blueprint
 from nodes.simulate.face_region import face_region
 from nodes.simulate.face_side import face_side
@@ -53,6 +54,7 @@ def ground_truth_mesh(blueprint: Blueprint, *, max_edge: float | None = None) ->
         side, sign = face_side(blueprint, f)
         pts, _ = canvas_point(uv, spec.canvas.type, spec.canvas.transform, cube_side=side, cube_sign=sign)
         _, normals = canvas_point(uv[tri].mean(axis=1), spec.canvas.type, spec.canvas.transform, cube_side=side, cube_sign=sign)
+        pts = quantise(pts)  # the same bytes on any machine (see nodes.canvas.quantise)
         a, b, c = pts[tri[:, 0]], pts[tri[:, 1]], pts[tri[:, 2]]
         flip = np.einsum("ij,ij->i", np.cross(b - a, c - a), normals) < 0
         tri[flip] = tri[flip][:, ::-1]

@@ -12,6 +12,7 @@ from nodes.simulate.archetypes import ARCHETYPES, MAX_COMPLEXITY
 from nodes.simulate.blueprint import Blueprint, Canvas, FaceSpec
 from nodes.simulate.face_region import face_region
 from nodes.simulate.face_side import face_side
+from nodes.canvas.quantise import QUANTUM
 
 CASES = [(n, c, s) for n in ARCHETYPES for c in sorted({1, (1 + MAX_COMPLEXITY[n]) // 2, MAX_COMPLEXITY[n]}) for s in (0, 1)]
 IDS = [f"{n}-c{c}-s{s}" for n, c, s in CASES]
@@ -87,7 +88,7 @@ def test_box_regions_are_its_sides():
     t = bp.faces[0].canvas.transform
     w, d, h = np.linalg.norm(t[:3, :3], axis=0)
     total = sum(face_region(bp, f).area for f in range(len(bp.faces)))
-    assert total == pytest.approx(2 * (w * d + w * h + d * h), rel=1e-12)
+    assert total == pytest.approx(2 * (w * d + w * h + d * h), rel=1e-6)  # coordinates on the QUANTUM grid
     centre = t[:3, 3]
     for f, spec in enumerate(bp.faces):
         side, sign = face_side(bp, f)
@@ -99,7 +100,7 @@ def test_box_regions_are_its_sides():
         assert normal[0] @ (boundary.mean(axis=0) - centre) > 0
         ring = np.asarray(region.exterior.coords)
         back, _ = canvas_point(ring, "cube", t, cube_side=side, cube_sign=sign)
-        assert np.abs(back[:, None, :] - boundary[None, :, :]).max(axis=2).min(axis=1).max() < 1e-9
+        assert np.abs(back[:, None, :] - boundary[None, :, :]).max(axis=2).min(axis=1).max() < QUANTUM
 
 
 def test_face_side_of_non_cube_faces():
@@ -127,4 +128,4 @@ def test_curved_regions_round_trip(name):
         ring = np.asarray(face_region(bp, f).exterior.coords)
         back, _ = canvas_point(ring, spec.canvas.type, spec.canvas.transform)
         boundary = np.vstack([bp.edges[e] for e in spec.outer])
-        assert np.abs(back[:, None, :] - boundary[None, :, :]).max(axis=2).min(axis=1).max() < 1e-9
+        assert np.abs(back[:, None, :] - boundary[None, :, :]).max(axis=2).min(axis=1).max() < QUANTUM

@@ -14,6 +14,7 @@ from nodes.simulate.blueprint import Blueprint, Canvas, FaceSpec
 from nodes.simulate.face_region import face_region
 from nodes.simulate.face_side import face_side
 from nodes.simulate.ground_truth_mesh import ground_truth_mesh
+from nodes.canvas.quantise import QUANTUM
 
 CASES = [(n, c, s) for n in ARCHETYPES for c in sorted({1, (1 + MAX_COMPLEXITY[n]) // 2, MAX_COMPLEXITY[n]}) for s in (0, 1)]
 IDS = [f"{n}-c{c}-s{s}" for n, c, s in CASES]
@@ -49,7 +50,7 @@ def test_mesh_covers_each_face_exactly(name, c, seed):
     assert set(tf.tolist()) == set(range(len(bp.faces)))
     corners = v[t]
     edge_len = np.linalg.norm(corners - np.roll(corners, 1, axis=1), axis=2)
-    assert edge_len.max() <= scale / 25 * (1 + 1e-9)
+    assert edge_len.max() <= scale / 25 * (1 + 1e-9) + 2 * QUANTUM
     area = triangle_areas(v, t)
     assert area.min() > 0
     for f, spec in enumerate(bp.faces):
@@ -58,7 +59,7 @@ def test_mesh_covers_each_face_exactly(name, c, seed):
         region = face_region(bp, f)
         uv_v = to_uv(bp, f, v[np.unique(mine)])
         back, _ = canvas_point(uv_v, spec.canvas.type, spec.canvas.transform, cube_side=side, cube_sign=sign)
-        assert np.abs(back - v[np.unique(mine)]).max() <= 1e-9 * scale, "mesh vertices off the canvas"
+        assert np.abs(back - v[np.unique(mine)]).max() <= QUANTUM, "mesh vertices off the canvas"
         # orientation: every triangle agrees with the canvas normal
         centroids_uv = to_uv(bp, f, v[mine].mean(axis=1))
         _, normals = canvas_point(centroids_uv, spec.canvas.type, spec.canvas.transform, cube_side=side, cube_sign=sign)
@@ -73,14 +74,14 @@ def test_mesh_covers_each_face_exactly(name, c, seed):
             assert not shapely.contains_xy(shapely.Polygon(hole), uv_c[:, 0], uv_c[:, 1]).any()
         mesh_area = area[tf == f].sum()
         if spec.canvas.type in ("plane", "cube", "cylinder"):  # isometric uv: areas agree
-            assert mesh_area == pytest.approx(region.area, rel=0.01 if spec.canvas.type == "cylinder" else 1e-9)
+            assert mesh_area == pytest.approx(region.area, rel=0.01 if spec.canvas.type == "cylinder" else 1e-6)
         else:  # sphere: area element cos(latitude) du dv
             r = 0.5 * np.linalg.norm(spec.canvas.transform[:3, 0])
             tri_uv = np.stack([to_uv(bp, f, v[mine[:, k]]) for k in range(3)], axis=1)
             d1, d2 = tri_uv[:, 1] - tri_uv[:, 0], tri_uv[:, 2] - tri_uv[:, 0]
             a_uv = 0.5 * np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
             expected = (a_uv * np.cos(tri_uv[:, :, 1].mean(axis=1) / r)).sum()
-            assert a_uv.sum() == pytest.approx(region.area, rel=1e-9)
+            assert a_uv.sum() == pytest.approx(region.area, rel=1e-6)
             assert mesh_area == pytest.approx(expected, rel=0.01)
 
 
@@ -90,7 +91,7 @@ def test_holes_stay_empty():
     region = face_region(bp, front)
     assert len(region.interiors) == 3
     mine = t[tf == front]
-    assert triangle_areas(v, mine).sum() == pytest.approx(region.area, rel=1e-9)
+    assert triangle_areas(v, mine).sum() == pytest.approx(region.area, rel=1e-6)
     assert region.area < shapely.Polygon(region.exterior).area - 1e-3
 
 
@@ -104,7 +105,7 @@ def test_finer_mesh_has_more_triangles_and_follows_the_sphere():
     cap = 2 * np.pi * r * (r + center_z)  # the spherical cap above the ground z = 0
     assert triangle_areas(*fine[:2]).sum() == pytest.approx(cap, rel=2e-3)
     assert triangle_areas(*coarse[:2]).sum() == pytest.approx(cap, rel=1e-2)
-    assert np.abs(np.linalg.norm(fine[0] - t[:3, 3], axis=1) - r).max() < 1e-9 * bp.scale()
+    assert np.abs(np.linalg.norm(fine[0] - t[:3, 3], axis=1) - r).max() < QUANTUM
 
 
 def test_single_square_is_two_or_more_triangles_with_exact_area():
@@ -114,9 +115,9 @@ def test_single_square_is_two_or_more_triangles_with_exact_area():
     canvas = Canvas("plane", canvas_transform(np.array([0.5, 0.5, 0]), np.array([1.0, 0, 0]), np.array([0, 1.0, 0]), size=(2.0, 2.0, 1.0)))
     bp = Blueprint("square", v, ev, edges, np.zeros(4, bool), (FaceSpec((0, 1, 2, 3), (), canvas),))
     mv, mt, mf = ground_truth_mesh(bp, max_edge=0.1)
-    assert triangle_areas(mv, mt).sum() == pytest.approx(1.0, rel=1e-12)
+    assert triangle_areas(mv, mt).sum() == pytest.approx(1.0, rel=1e-6)
     assert np.all(mf == 0) and np.allclose(mv[:, 2], 0)
-    assert mv[:, :2].min() >= -1e-12 and mv[:, :2].max() <= 1 + 1e-12
+    assert mv[:, :2].min() >= -QUANTUM and mv[:, :2].max() <= 1 + QUANTUM
     n = np.cross(mv[mt[:, 1]] - mv[mt[:, 0]], mv[mt[:, 2]] - mv[mt[:, 0]])
     assert (n[:, 2] > 0).all()
 

@@ -22,19 +22,23 @@ def dataset_job():  # imported late: the simulator's imports are slow and most c
     return job()
 
 DEFAULT_NAME = "mrsketch47"
+#: The simulator's noise models (``simulate_sketch(noise_model=…)``); variants recorded before
+#: the models existed were all drawn with the first.
+NOISE_MODELS = ("paper", "real")
 
 
 def _variant(store: Store, name: str) -> dict[str, Any]:
     record = store.read_json(store.path("datasets", f"{name}.json"))
     if record is None:
         if name == DEFAULT_NAME:
-            return {"name": name, "seed": 0, "noise_scale": 1.0}
+            return {"name": name, "seed": 0, "noise_scale": 1.0, "noise": NOISE_MODELS[0]}
         raise S2SError(f"dataset '{name}' is not built in {store.url}: run `s2s dataset build --name {name}`")
-    return record
+    return {"noise": NOISE_MODELS[0], **record}
 
 
 def _overrides(variant: dict[str, Any]) -> dict[str, dict[str, Any]]:
-    return {"simulate_sketch": {"seed": variant["seed"], "noise_scale": variant["noise_scale"]}}
+    return {"simulate_sketch": {"seed": variant["seed"], "noise_scale": variant["noise_scale"],
+                                "noise_model": variant.get("noise", NOISE_MODELS[0])}}
 
 
 def _store(args: argparse.Namespace) -> Store:
@@ -75,7 +79,7 @@ def _print_table(table: dict[str, Any]) -> None:
 
 
 def cmd_build(args: argparse.Namespace) -> int:
-    variant = {"name": args.name, "seed": args.seed, "noise_scale": args.noise_scale}
+    variant = {"name": args.name, "seed": args.seed, "noise_scale": args.noise_scale, "noise": args.noise}
     store, record = _run_variant(args, variant)
     summary = record["summary"]
     for e in record["executions"]:
@@ -162,6 +166,9 @@ def add_dataset_command(sub: Any, common: Callable[..., None]) -> None:
         if name == "build":
             p.add_argument("--seed", type=int, default=0)
             p.add_argument("--noise-scale", type=float, default=1.0)
+            p.add_argument("--noise", choices=NOISE_MODELS, default=NOISE_MODELS[0],
+                           help="the simulator's noise model: paper (default: the dataset as built so far) or "
+                                "real (calibrated on real VR strokes)")
         if name == "export":
             p.add_argument("dir")
             p.add_argument("--only", action="append", default=[], metavar="ID,…",
@@ -189,7 +196,7 @@ def bench_dataset(args: argparse.Namespace) -> dict[str, Any]:
         store = Store(os.path.join(tmp, "store"))
         scheduler = _scheduler(args)
         t = time.perf_counter()
-        record = run(dataset_job(), store, _overrides({"seed": 0, "noise_scale": 1.0}), scheduler=scheduler,
+        record = run(dataset_job(), store, _overrides({"seed": 0, "noise_scale": 1.0, "noise": NOISE_MODELS[0]}), scheduler=scheduler,
                      progress=False, targets=("dataset_stats",))
         cold = time.perf_counter() - t
         table = _artifact(store, record, "*", "dataset_stats")

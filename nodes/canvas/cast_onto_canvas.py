@@ -61,7 +61,7 @@ def _first_hits(origins, direction, vertices, triangles, ray, cand):
         q = np.cross(s, e1)
         v = np.einsum("ij,ij->i", d, q) * inv
         t = np.einsum("ij,ij->i", e2, q) * inv
-    ok = (np.abs(det) > 0) & (u >= -EDGE_SLACK) & (v >= -EDGE_SLACK) & (u + v <= 1 + EDGE_SLACK) & (t > 0)
+        ok = (np.abs(det) > 0) & (u >= -EDGE_SLACK) & (v >= -EDGE_SLACK) & (u + v <= 1 + EDGE_SLACK) & (t > 0)
     ray, cand, t = ray[ok], cand[ok], t[ok]
     order = np.lexsort((cand, t, ray))
     ray, cand, t = ray[order], cand[order], t[order]

@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import dataclasses
 import zlib
 from collections.abc import Mapping
 from typing import Any
@@ -9,6 +10,7 @@ from scipy.ndimage import gaussian_filter1d
 
 from nodes.canvas.canvas_transform import canvas_transform
 from nodes.canvas.canvas_uv import canvas_uv
+from nodes.canvas.quantise import quantise
 from nodes.sketch.model import CANVAS_TYPES, NOISE, SCRIBBLE, SHAPE, GroundTruth, Sketch
 from s2s_graph.artifacts import Ragged
 
@@ -22,7 +24,7 @@ from .ground_truth_mesh import ground_truth_mesh
 from .scribble_path import scribble_path
 from .shape_path import shape_path
 from .spacing import spacing
-from .style import Style, participant_style
+from .style import NOISE_MODELS, Style, participant_style
 from .timing import timing
 
 REQUIRED = ("id", "participant", "archetype", "scale", "shape", "scribble", "noise")
@@ -58,7 +60,7 @@ def _free_edge_canvas(polyline: np.ndarray) -> Canvas:
     if np.linalg.norm(perp) < 0.1:  # a vertical edge: draw it on a vertical plane
         perp = np.cross(d, [1.0, 0.0, 0.0])
     y = np.cross(perp, d)
-    return Canvas("plane", canvas_transform(polyline.mean(axis=0), d, y, size=(2 * length, 2 * length, 1.0)))
+    return Canvas("plane", quantise(canvas_transform(polyline.mean(axis=0), d, y, size=(2 * length, 2 * length, 1.0))))
 
 
 def _ring_canvas(polyline: np.ndarray) -> Canvas:
@@ -72,7 +74,7 @@ def _ring_canvas(polyline: np.ndarray) -> Canvas:
     if np.cross(x, y)[2] < 0:  # the canvas normal (local z) points up, or to +z for a vertical ring
         y = -y
     size = 2.0 * float(np.ptp(polyline, axis=0).max())
-    return Canvas("plane", canvas_transform(centre, x, y, size=(size, size, 1.0)))
+    return Canvas("plane", quantise(canvas_transform(centre, x, y, size=(size, size, 1.0))))
 
 
 def _side_plane(canvas: Canvas, side: tuple[int, float]) -> Canvas:
@@ -87,7 +89,7 @@ def _side_plane(canvas: Canvas, side: tuple[int, float]) -> Canvas:
     keep = [a for a in range(3) if a != axis]
     x, y = t[:3, keep[0]], t[:3, keep[1]]
     size = (1.5 * float(np.linalg.norm(x)), 1.5 * float(np.linalg.norm(y)), 1.0)
-    return Canvas("plane", canvas_transform(t[:3, 3] + 0.5 * sign * t[:3, axis], x, y, size=size))
+    return Canvas("plane", quantise(canvas_transform(t[:3, 3] + 0.5 * sign * t[:3, axis], x, y, size=size)))
 
 
 def _alternate_canvas(canvas: Canvas, side: tuple[int, float], rng: np.random.Generator, size: float) -> Canvas | None:
@@ -101,14 +103,24 @@ def _alternate_canvas(canvas: Canvas, side: tuple[int, float], rng: np.random.Ge
         x, y = t[:3, keep[0]], t[:3, keep[1]]
         x, y = x / np.linalg.norm(x), y / np.linalg.norm(y)
         centre = t[:3, 3] + 0.5 * sign * t[:3, axis]
-        return Canvas("plane", canvas_transform(centre, x, y, size=(3 * size, 3 * size, 1.0)))
+        return Canvas("plane", quantise(canvas_transform(centre, x, y, size=(3 * size, 3 * size, 1.0))))
     else:
         return None
     angle = rng.uniform(-0.6, 0.6)
     xr = np.cos(angle) * x + np.sin(angle) * y
     yr = -np.sin(angle) * x + np.cos(angle) * y
     centre = t[:3, 3] + (rng.uniform(-0.15, 0.15, 2) * size) @ np.vstack([x, y])
-    return Canvas("plane", canvas_transform(centre, xr, yr, size=(3 * size, 3 * size, 1.0)))
+    return Canvas("plane", quantise(canvas_transform(centre, xr, yr, size=(3 * size, 3 * size, 1.0))))
+
+
+def _on_grid(bp: Blueprint) -> Blueprint:
+    """The blueprint with every coordinate and canvas transform on the grid of :mod:`nodes.canvas.quantise`.
+
+    Archetypes build their geometry with BLAS products and SIMD trigonometry whose last bits
+    differ between CPUs; everything drawn starts from these values.
+    """
+    faces = tuple(dataclasses.replace(f, canvas=Canvas(f.canvas.type, quantise(f.canvas.transform))) for f in bp.faces)
+    return dataclasses.replace(bp, vertices=quantise(bp.vertices), edges=tuple(quantise(e) for e in bp.edges), faces=faces)
 
 
 class _Canvases:
@@ -132,7 +144,8 @@ def _check(spec: Mapping[str, Any]) -> None:
             raise ValueError(f"expected a non-negative integer '{k}' count, got {spec[k]!r}")
 
 
-def simulate_sketch(spec: Mapping[str, Any], *, seed: int = 0, noise_scale: float = 1.0) -> Sketch:
+def simulate_sketch(spec: Mapping[str, Any], *, seed: int = 0, noise_scale: float = 1.0,
+                    noise_model: str = "paper") -> Sketch:
     """Simulate a designer drawing an architectural object in MR.Sketch, with ground truth.
 
     Parameters
@@ -146,6 +159,12 @@ def simulate_sketch(spec: Mapping[str, Any], *, seed: int = 0, noise_scale: floa
         a participant's habits from it and the participant id.
     noise_scale : float
         Multiplies every imprecision magnitude (deviation, jitter, junction error, hooks).
+    noise_model : {"paper", "real"}
+        "paper": the behaviour model of the simulated dataset (imprecision in units of
+        inkWidth); "real": calibrated on real VR strokes, adding deviation and junction
+        errors in proportion to each stroke's length, longer, sharper and more frequent end
+        hooks, fewer split edges and sparser samples (:data:`nodes.simulate.style.REAL_RANGES`).
+        The stroke counts are the spec's either way.
 
     Returns
     -------
@@ -155,10 +174,12 @@ def simulate_sketch(spec: Mapping[str, Any], *, seed: int = 0, noise_scale: floa
     _check(spec)
     if noise_scale < 0:
         raise ValueError(f"expected noise_scale >= 0, got {noise_scale}")
-    style = participant_style(str(spec["participant"]), seed=seed)
+    if noise_model not in NOISE_MODELS:
+        raise ValueError(f"expected a noise model in {NOISE_MODELS}, got {noise_model!r}")
+    style = participant_style(str(spec["participant"]), seed=seed, noise_model=noise_model)
     rng = np.random.default_rng([seed, zlib.crc32(str(spec["id"]).encode())])
-    bp = ARCHETYPES[spec["archetype"]](rng, scale=float(spec["scale"]), complexity=int(spec.get("complexity", 1)))
-    scale = bp.scale()
+    bp = _on_grid(ARCHETYPES[spec["archetype"]](rng, scale=float(spec["scale"]), complexity=int(spec.get("complexity", 1))))
+    scale = float(quantise(bp.scale()))
     vertex_gap, edge_gap = spacing(bp)
     limit = min(vertex_gap / 6, edge_gap / 4, 1.0)
     w_shape = min(max(style.width_frac * scale, 0.01), limit)
@@ -208,7 +229,10 @@ def simulate_sketch(spec: Mapping[str, Any], *, seed: int = 0, noise_scale: floa
             faces_done[what] = faces_done.get(what, 0) + 1
         strokes.append((label, drawn, width, edges, face))
         clock = float(drawn.timestamps[-1]) + rng.uniform(0.3, 2.0)
-    return _assemble(spec, bp, strokes, style, rng, seed, noise_scale, w_shape)
+    sketch = _assemble(spec, bp, strokes, style, rng, seed, noise_scale, w_shape)
+    if noise_model != "paper":  # recorded for the other models only: "paper" sketches keep their bytes
+        sketch = dataclasses.replace(sketch, meta={**sketch.meta, "noise_model": noise_model})
+    return sketch
 
 
 def _jitter(samples: np.ndarray, rng: np.random.Generator, amplitude: float) -> np.ndarray:
@@ -235,13 +259,16 @@ def _shape(bp, stroke: ShapeStroke, rng, style: Style, noise_scale, width, scale
     drawn_on = canvas
     if stroke.closed and canvas.type == "cube" and set(stroke.edges) & set(bp.faces[stroke.face].outer):
         drawn_on = free_canvas.setdefault(("side", stroke.face), _side_plane(canvas, side))
-    uv = canvas_uv(polyline, canvas.type, canvas.transform, cube_side=side[0] if canvas.type == "cube" else None)
+    uv = quantise(canvas_uv(polyline, canvas.type, canvas.transform, cube_side=side[0] if canvas.type == "cube" else None))
     path = shape_path(uv, rng, width=width, lateral_dev=style.lateral_dev * noise_scale,
-                      end_error=style.end_error * noise_scale, hook_prob=style.hook_prob if noise_scale > 0 else 0.0)
+                      end_error=style.end_error * noise_scale, hook_prob=style.hook_prob if noise_scale > 0 else 0.0,
+                      hook_length=style.hook_length, hook_angle=style.hook_angle, wobble=style.wobble * noise_scale, wobble_spread=style.wobble_spread,
+                      end_error_length=style.end_error_length * noise_scale)
     speed = style.shape_speed * scale * rng.lognormal(0, 0.2)
     # a deliberate line aimed at two junctions is never a flick: it lasts at least ~0.2 s (the
     # paper: Shape strokes are drawn "more deliberately with a slower pace"), however short
-    samples, t = timing(path, speed=speed, hz=style.sample_hz, t0=clock, min_movement=0.2)
+    hz = style.sample_hz * rng.lognormal(0.0, style.sample_spread) if style.sample_spread > 0 else style.sample_hz
+    samples, t = timing(path, speed=speed, hz=hz, t0=clock, min_movement=0.2)
     samples = _jitter(samples, rng, style.jitter * width * noise_scale)
     drawn = draw_on_canvas(samples, t, canvas, drawn_on, canvases.id(drawn_on), rng, scale, side)
     return drawn, width, stroke.edges, stroke.face
@@ -282,7 +309,7 @@ def _noise(bp, rng, style: Style, width, scale, clock, canvases, regions, free_c
         e = int(rng.integers(len(bp.edges)))
         canvas = free_canvas.setdefault(e, _free_edge_canvas(bp.edges[e]))
         side = (2, 1.0)
-        centre = canvas_uv(bp.edges[e][len(bp.edges[e]) // 2][None], canvas.type, canvas.transform)[0]
+        centre = quantise(canvas_uv(bp.edges[e][len(bp.edges[e]) // 2][None], canvas.type, canvas.transform)[0])
     kind = rng.choice(["dot", "hatch", "mark"])
     angle = rng.uniform(0, np.pi)
     d = np.array([np.cos(angle), np.sin(angle)])
@@ -309,7 +336,8 @@ def _assemble(spec, bp: Blueprint, strokes, style: Style, rng, seed, noise_scale
         idx = np.flatnonzero(labels == lab)
         levels[idx] = stratified_normal(rng, len(idx), style.pressure_mean, style.pressure_sd)
         tilt_offsets[idx] = stratified_normal(rng, len(idx), np.zeros(2), style.tilt_sd)
-    channels = [stylus(d.timestamps, style, rng, level=levels[i], tilt_offset=tilt_offsets[i]) for i, d in enumerate(drawn)]
+    channels = [tuple(quantise(c) for c in stylus(d.timestamps, style, rng, level=levels[i], tilt_offset=tilt_offsets[i]))
+                for i, d in enumerate(drawn)]
     colour = {SHAPE: style.colour_shape, SCRIBBLE: style.colour_scribble, NOISE: style.colour_noise}
     colours = np.array([colour[int(lab)] for lab in labels], dtype=np.float64).reshape(n, 3)
     tones = rng.uniform(-style.face_tones, style.face_tones, (max(len(bp.faces), 1), 3))
@@ -348,7 +376,7 @@ def _assemble(spec, bp: Blueprint, strokes, style: Style, rng, seed, noise_scale
         present=present,
         meta={"source_format": "simulated", "spec": {k: spec[k] for k in sorted(spec)}, "seed": seed,
               "noise_scale": noise_scale, "ink_width_shape": w_shape, "archetype": bp.archetype, "units": "m"},
-        timestamps=np.concatenate([d.timestamps for d in drawn]),
+        timestamps=quantise(np.concatenate([d.timestamps for d in drawn])),
         normals=np.vstack([d.normals for d in drawn]),
         tilt=np.vstack([c[1] for c in channels]),
         twist=np.concatenate([c[2] for c in channels]),

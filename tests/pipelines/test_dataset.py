@@ -170,3 +170,26 @@ def test_unknown_variant_is_an_error(tmp_path, capsys):
 
     assert main(["dataset", "stats", "--store", str(tmp_path / "s"), "--name", "nope"]) == 2
     assert "not built" in capsys.readouterr().err
+
+
+def test_a_variant_records_its_noise_model_and_old_records_read_as_paper(tmp_path):
+    import json
+
+    from pipelines.cli_dataset import _overrides, _variant
+
+    store = Store(str(tmp_path / "s"))
+    assert _variant(store, "mrsketch47")["noise"] == "paper"
+    store.write_bytes(store.path("datasets", "old.json"), json.dumps({"name": "old", "seed": 2, "noise_scale": 1.3}).encode())
+    store.write_bytes(store.path("datasets", "new.json"),
+                      json.dumps({"name": "new", "seed": 0, "noise_scale": 1.0, "noise": "real"}).encode())
+    assert _overrides(_variant(store, "old")) == {"simulate_sketch": {"seed": 2, "noise_scale": 1.3, "noise_model": "paper"}}
+    assert _overrides(_variant(store, "new"))["simulate_sketch"]["noise_model"] == "real"
+
+
+@pytest.mark.parametrize("noise, code", [("bogus", 2), ("Paper", 2)])
+def test_dataset_build_rejects_unknown_noise_models(tmp_path, capsys, noise, code):
+    from s2s_graph.cli import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["dataset", "build", "--store", str(tmp_path / "s"), "--name", "x", "--noise", noise])
+    assert exc.value.code == code and "invalid choice" in capsys.readouterr().err

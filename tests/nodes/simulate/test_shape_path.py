@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from nodes.simulate.shape_path import shape_path
 
@@ -32,3 +33,31 @@ def test_deterministic():
     line = np.linspace([0.0, 0.0], [1.0, 1.0], 20)
     assert np.array_equal(shape_path(line, np.random.default_rng(3), width=0.01),
                           shape_path(line, np.random.default_rng(3), width=0.01))
+
+
+def _straight(length: float) -> np.ndarray:
+    return np.column_stack([np.linspace(0.0, length, 50), np.zeros(50)])
+
+
+def test_the_real_habits_at_zero_draw_nothing():
+    a = shape_path(_straight(1.0), np.random.default_rng(4), width=0.01)
+    b = shape_path(_straight(1.0), np.random.default_rng(4), width=0.01, wobble=0.0, wobble_spread=0.0,
+                   end_error_length=0.0)
+    assert np.array_equal(a, b)
+
+
+def test_wobble_grows_with_the_length_and_is_smaller_at_the_ends():
+    quiet = dict(width=0.01, lateral_dev=0.0, end_error=0.0, hook_prob=0.0, wobble=0.05, wobble_spread=0.0)
+    short = shape_path(_straight(1.0), np.random.default_rng(7), **quiet)
+    long = shape_path(_straight(2.0), np.random.default_rng(7), **quiet)
+    # the same draws shape both: a stroke twice as long deviates twice as far, at most wobble x length
+    assert np.abs(long[:, 1]).max() / np.abs(short[:, 1]).max() == pytest.approx(2.0, rel=0.02)
+    assert 0.3 * 0.05 * 1.0 <= np.abs(short[:, 1]).max() <= 0.05 * 1.0 + 1e-12
+    assert abs(short[0, 1]) <= 0.3 * 0.05 + 1e-12 and abs(short[-1, 1]) <= 0.3 * 0.05 + 1e-12
+
+
+def test_length_proportional_end_errors_reach_past_a_few_widths():
+    quiet = dict(width=0.01, lateral_dev=0.0, end_error=0.0, hook_prob=0.0)
+    starts = [shape_path(_straight(1.0), np.random.default_rng(s), end_error_length=0.05, **quiet)[0, 0] for s in range(60)]
+    # the start moves along the edge by a gamma-distributed share of its length, either way
+    assert min(starts) < -0.03 and max(starts) > 0.03 and max(abs(x) for x in starts) < 1.0

@@ -14,7 +14,7 @@ from nodes.simulate.style import participant_style
 def always_closed(monkeypatch):
     """Every participant draws each free closed cycle in one stroke."""
     monkeypatch.setattr(simulate, "participant_style",
-                        lambda p, seed=0: dataclasses.replace(participant_style(p, seed=seed), closed_stroke_prob=1.0))
+                        lambda p, seed=0, **kw: dataclasses.replace(participant_style(p, seed=seed, **kw), closed_stroke_prob=1.0))
 
 
 def _spec(archetype: str, complexity: int, shape: int, scale: float) -> dict:
@@ -84,3 +84,68 @@ def test_a_dome_ring_is_drawn_as_one_closed_stroke_on_a_plane(always_closed):
     # the stroke goes all the way round: its samples cover every arc
     for e in edges:
         assert np.linalg.norm(gt.edges[e][len(gt.edges[e]) // 2] - _dense(p), axis=1).min() <= 3 * w
+
+
+#: Content hash of the "paper" P02_03 sketch (seed 0) as the store files it: the same on any
+#: x86-64 machine (the simulator rounds what BLAS, SIMD maths and the float32 ray caster return to
+#: a grid, see nodes.canvas.quantise). A change to the simulator's drawing changes it on purpose.
+P02_03_HASH = "9709808ae56cbc5a31b3f0734ac19f86"
+
+
+def _dataset_spec(sketch_id: str) -> dict:
+    from pipelines.dataset import load_manifest
+
+    return next(e for e in load_manifest()["sketch"] if e["id"] == sketch_id)
+
+
+def _content_hash(sketch) -> str:
+    from s2s_graph.store import Store
+
+    return Store("memory://pinned-hash").put(sketch)
+
+
+def test_a_dataset_sketch_has_its_pinned_content_hash():
+    spec = _dataset_spec("P02_03")
+    assert _content_hash(simulate.simulate_sketch(spec)) == P02_03_HASH
+    assert _content_hash(simulate.simulate_sketch(spec, noise_model="paper")) == P02_03_HASH
+
+
+def _deviation_over_length(sk) -> np.ndarray:
+    """Per Shape stroke drawing one GT edge: mean distance of its points to the edge / its length."""
+    from scipy.spatial import cKDTree
+
+    gt = sk.ground_truth
+    out = []
+    for i in np.flatnonzero(sk.label == SHAPE):
+        edges = gt.stroke_edges[int(i)]
+        if len(edges) == 1:
+            p = sk.stroke(int(i))
+            out.append(cKDTree(_dense(gt.edges[int(edges[0])], 50)).query(p)[0].mean()
+                       / np.linalg.norm(np.diff(p, axis=0), axis=1).sum())
+    return np.asarray(out)
+
+
+def test_the_real_noise_model_keeps_the_counts_is_deterministic_and_deviates_more():
+    spec = _dataset_spec("P02_03")
+    paper = simulate.simulate_sketch(spec)
+    real = simulate.simulate_sketch(spec, noise_model="real")
+    assert [int(np.sum(real.label == k)) for k in (1, 0, -1)] == [spec["shape"], spec["scribble"], spec["noise"]]
+    assert _content_hash(simulate.simulate_sketch(spec, noise_model="real")) == _content_hash(real) != P02_03_HASH
+    assert real.meta["noise_model"] == "real" and "noise_model" not in paper.meta
+    # the paper's strokes deviate by well under 1 % of their length; people by several per cent
+    assert np.median(_deviation_over_length(real)) > 4 * np.median(_deviation_over_length(paper))
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"noise_model": "noisy"}, "expected a noise model in"),
+        ({"noise_model": "Real"}, "expected a noise model in"),
+        ({"noise_model": ""}, "expected a noise model in"),
+        ({"noise_model": None}, "expected a noise model in"),
+        ({"noise_scale": -1.0}, "expected noise_scale >= 0"),
+    ],
+)
+def test_invalid_parameters_are_rejected(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        simulate.simulate_sketch(_spec("box", 1, 14, 3.0), **kwargs)

@@ -2,6 +2,8 @@ from __future__ import annotations
 
 from dataclasses import asdict
 
+import pytest
+
 from nodes.simulate.style import participant_style
 
 
@@ -26,3 +28,28 @@ def test_some_participants_use_one_colour_and_some_two():
             for i in range(1, 11)]
     assert any(same) and not all(same)
     assert len({tuple(asdict(participant_style(f"P{i:02d}")).values()) for i in range(1, 11)}) == 10
+
+
+def test_the_real_model_keeps_every_other_habit_and_draws_its_own_in_range():
+    from nodes.simulate.style import REAL_HOOK_ANGLE, REAL_RANGES, REAL_SAMPLE_HZ
+
+    own = {"wobble", "wobble_spread", "end_error_length", "hook_prob", "hook_length", "hook_angle", "split_prob",
+           "sample_spread", "sample_hz"}
+    for p in [f"P{i:02d}" for i in range(1, 11)] + ["E01", "E02"]:
+        paper, real = asdict(participant_style(p)), asdict(participant_style(p, noise_model="real"))
+        assert {k: v for k, v in paper.items() if k not in own} == {k: v for k, v in real.items() if k not in own}
+        assert paper["wobble"] == paper["end_error_length"] == paper["sample_spread"] == 0.0
+        for name, (lo, hi) in REAL_RANGES.items():
+            value = real["hook_length"][1] if name == "hook_length_max" else real[name]
+            assert lo <= value <= hi
+        assert real["sample_hz"] in REAL_SAMPLE_HZ and tuple(real["hook_angle"]) == REAL_HOOK_ANGLE
+
+
+def test_the_paper_model_is_the_default():
+    assert participant_style("P04", seed=3, noise_model="paper") == participant_style("P04", seed=3)
+
+
+@pytest.mark.parametrize("model", ["", "Paper", "REAL", "noisy", None, 1])
+def test_unknown_noise_models_are_rejected(model):
+    with pytest.raises(ValueError, match="expected a noise model in"):
+        participant_style("P01", noise_model=model)

@@ -5,12 +5,12 @@ import json
 from typing import Any
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import maximum_bipartite_matching
 from scipy.spatial.distance import cdist
 
 from nodes.network.curve_network import CurveNetwork
+from nodes.network.matching import chains, f1, match_within
 from nodes.surface.patches import Patches
 
 #: ``sketchSystem`` of a CASSIE ``raw_data`` file drawn in the Patch system (0 freehand, 1 armature).
@@ -172,10 +172,10 @@ def _read_patches(raw_data: bytes | None) -> tuple[int | None, list[frozenset[in
 def _match_nodes(graph_positions: np.ndarray, our_positions: np.ndarray, used: np.ndarray, radius: float,
                  result: dict[str, Any]) -> dict[int, int]:
     """Graph node row -> our matched node; fills the node scores into *result*."""
-    pairs = _one_to_one(cdist(graph_positions, our_positions[used]), radius)
+    pairs = match_within(cdist(graph_positions, our_positions[used]), radius)
     precision, recall = _fractions(len(pairs), len(used), len(graph_positions))
     result.update({"n_graph_nodes": len(graph_positions), "n_nodes": len(used), "n_matched_nodes": len(pairs),
-                   "node_precision": precision, "node_recall": recall, "node_f1": _f1(precision, recall)})
+                   "node_precision": precision, "node_recall": recall, "node_f1": f1(precision, recall)})
     return {int(g): int(used[o]) for g, o in pairs}
 
 
@@ -184,7 +184,7 @@ def _score_segments(graph_segments: np.ndarray, node_of_graph_node: dict[int, in
     """Pair our chains with the graph segments; fills the segment scores into *result*."""
     matched = np.zeros(n_nodes, bool)
     matched[list(node_of_graph_node.values())] = True
-    ends = _chain_ends(curve_nodes, n_nodes, matched)
+    ends = [(start, end) for start, end, _ in chains(curve_nodes, n_nodes, matched)]
     by_ends: dict[tuple[int, int], list[int]] = {}
     for k, (a, b) in enumerate(ends):
         by_ends.setdefault((min(a, b), max(a, b)), []).append(k)
@@ -201,37 +201,7 @@ def _score_segments(graph_segments: np.ndarray, node_of_graph_node: dict[int, in
         found = int(np.sum(maximum_bipartite_matching(candidates, perm_type="column") >= 0))
     precision, recall = _fractions(found, len(ends), len(graph_segments))
     result.update({"n_graph_segments": len(graph_segments), "n_chains": len(ends), "n_found_segments": found,
-                   "segment_precision": precision, "segment_recall": recall, "segment_f1": _f1(precision, recall)})
-
-
-def _chain_ends(curve_nodes: np.ndarray, n_nodes: int, stop: np.ndarray) -> list[tuple[int, int]]:
-    """End nodes of the maximal chains of curves through unstopped nodes of degree 2.
-
-    Hand-written walk (no library splits a multigraph at chosen nodes into paths); a
-    closed loop of unstopped degree-2 nodes is one chain from and back to its first node.
-    """
-    degree = np.bincount(curve_nodes.ravel(), minlength=n_nodes)
-    stop = stop | (degree != 2)
-    incident: list[list[tuple[int, int]]] = [[] for _ in range(n_nodes)]
-    for c, (a, b) in enumerate(curve_nodes):
-        incident[int(a)].append((c, 0))
-        incident[int(b)].append((c, 1))
-    visited = np.zeros(len(curve_nodes), bool)
-
-    def walk(start: int, curve: int, side: int) -> tuple[int, int]:
-        while True:
-            visited[curve] = True
-            node = int(curve_nodes[curve, 1 - side])
-            if stop[node] or node == start:
-                return start, node
-            entered = (curve, 1 - side)
-            curve, side = next(inc for inc in incident[node] if inc != entered)
-            if visited[curve]:
-                return start, node
-
-    ends = [walk(int(node), c, side) for node in np.flatnonzero(stop) for c, side in incident[node]
-            if not visited[c]]
-    return ends + [walk(int(curve_nodes[c, 0]), c, 0) for c in range(len(curve_nodes)) if not visited[c]]
+                   "segment_precision": precision, "segment_recall": recall, "segment_f1": f1(precision, recall)})
 
 
 def _our_patch_strokes(network: CurveNetwork, patches: Patches) -> list[frozenset[int]]:
@@ -253,30 +223,11 @@ def _score_patches(ours: list[frozenset[int]], theirs: list[frozenset[int]], min
         for j, b in enumerate(theirs):
             union = len(a | b)
             jaccard[i, j] = len(a & b) / union if union else 0.0
-    pairs = _one_to_one(1.0 - jaccard, 1.0 - min_jaccard)
+    pairs = match_within(1.0 - jaccard, 1.0 - min_jaccard)
     precision, recall = _fractions(len(pairs), len(ours), len(theirs))
     result.update({"n_graph_patches": len(theirs), "n_patches": len(ours), "n_matched_patches": len(pairs),
-                   "patch_precision": precision, "patch_recall": recall, "patch_f1": _f1(precision, recall)})
-
-
-def _one_to_one(cost: np.ndarray, threshold: float) -> np.ndarray:
-    """(k, 2) one-to-one (row, column) pairs with cost ≤ threshold: the most pairs, then the least total cost.
-
-    Inadmissible pairs cost more than any sum of admissible ones, so the Hungarian method
-    first maximises the number of admissible pairs; they are dropped after the assignment.
-    """
-    admissible = cost <= threshold + 1e-12
-    if not admissible.any():
-        return np.zeros((0, 2), np.int64)
-    big = 2.0 * (min(cost.shape) + 1) * max(float(cost[admissible].max()), threshold, 1.0) + 1.0
-    rows, cols = linear_sum_assignment(np.where(admissible, cost, big))
-    keep = admissible[rows, cols]
-    return np.stack([rows[keep], cols[keep]], axis=1).astype(np.int64)
+                   "patch_precision": precision, "patch_recall": recall, "patch_f1": f1(precision, recall)})
 
 
 def _fractions(matched: int, ours: int, theirs: int) -> tuple[float, float]:
     return (matched / ours if ours else 0.0), (matched / theirs if theirs else 0.0)
-
-
-def _f1(precision: float, recall: float) -> float:
-    return 2.0 * precision * recall / (precision + recall) if precision + recall > 0 else 0.0

@@ -9,7 +9,7 @@ from sklearn.metrics import adjusted_rand_score
 
 from nodes.sketch.model import SHAPE, Sketch
 
-from ._matching import (
+from .matching import (
     PolylineIndex,
     chains,
     distance_to_polyline,

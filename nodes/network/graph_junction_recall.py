@@ -6,7 +6,7 @@ from typing import Any
 import numpy as np
 from scipy.spatial.distance import cdist
 
-from ._matching import match_within
+from .matching import match_within
 from .curve_network import JUNCTION, CurveNetwork
 
 

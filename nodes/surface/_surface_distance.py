@@ -6,7 +6,7 @@ from typing import Any
 import numpy as np
 from scipy.spatial import cKDTree
 
-from nodes.network._matching import f1
+from nodes.network.matching import f1
 
 
 def check_distance_parameters(samples: int, fscore_fraction: float, distance: str) -> None:

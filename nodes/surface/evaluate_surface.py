@@ -7,7 +7,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 from sklearn.metrics import adjusted_rand_score
 
-from nodes.network._matching import distance_to_polyline, f1, match_within
+from nodes.network.matching import distance_to_polyline, f1, match_within
 from nodes.sketch.model import Sketch
 
 from ._surface_distance import check_distance_parameters, scored_faces, surface_distance_scores

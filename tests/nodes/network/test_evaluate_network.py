@@ -406,7 +406,7 @@ def test_unlabelled_sketch_raises():
 
 
 def test_polyline_index_is_exact():
-    from nodes.network._matching import PolylineIndex, segment_distances
+    from nodes.network.matching import PolylineIndex, segment_distances
 
     rng = np.random.default_rng(3)
     polylines = [np.cumsum(rng.normal(scale=0.3, size=(k, 3)), axis=0) for k in (2, 7, 15, 1)]

@@ -8,7 +8,7 @@ import pytest
 from scipy.interpolate import BSpline
 
 from nodes.classify.stroke_types import StrokeTypes
-from nodes.network._matching import distance_to_polyline
+from nodes.network.matching import distance_to_polyline
 from nodes.network.preprocess_shape_strokes import preprocess_shape_strokes
 from nodes.network.preprocessed_strokes import PreprocessedStrokes
 from nodes.sketch.model import Sketch

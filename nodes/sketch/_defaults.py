@@ -1,9 +1,28 @@
 """Helpers the sketch importers share: the default ink width and the checks of each stroke.
 
-The default-width rule lives here so the CASSIE history, ``.curves`` and OBJ importers (and
-the s2s reader, for a file without widths) apply the same one: sources that record no brush
-width get ``clip(0.01 * d, 0.01, 1.0)`` metres, ``d`` being the diagonal of the axis-aligned
-bounding box of all the sketch's vertices, unless the caller gives a width.
+The default-width rules live here so the CASSIE history, ``.curves`` and OBJ importers (and
+the s2s reader, for a file without widths) apply the same one to sources that record no brush
+width, unless the caller gives a width (``width_rule``, :data:`WIDTH_RULES`):
+
+* ``"spacing"`` (the default) — the width from the strokes themselves. Every stage's radii
+  are multiples of the inkWidth because over-sketched strokes of one curve lie within about
+  the paper's matching radius, 1.5 inkWidths, of each other; without a width, that spacing is
+  measured instead. Each stroke is resampled every ``d / 500`` of arc length (``d`` the
+  diagonal of the axis-aligned bounding box of all vertices; coarser when that would exceed
+  50,000 samples), every sample gets the distance to the nearest sample of another stroke
+  (among its 64 nearest samples), and the width is the median of those distances not above
+  ``0.05 d`` (samples beside another stroke: over-sketching and junctions) divided by 1.5,
+  clipped to :data:`~nodes.sketch.model.INK_WIDTH_RANGE` and at least ``d /``
+  :data:`MAX_SPAN_WIDTHS` (so the estimate never makes a sketch too large for its width:
+  duplicated strokes measure a spacing of 0). The median is robust to the strokes
+  that merely pass near each other; the ``0.05 d`` bound leaves out the samples of strokes
+  drawn alone. A sketch with no such sample (one stroke) gets the ``"diagonal"`` width.
+  Written by hand: no library estimates a stroke spacing.
+* ``"diagonal"`` — ``clip(0.01 * d, 0.01, 1.0)`` metres.
+
+The estimate is recorded in ``meta["ink_width_default"]`` and how it was chosen in
+``meta["ink_width_rule"]``; with ``"spacing"`` the unclipped statistic (the median spacing,
+metres) is ``meta["ink_width_spacing"]``.
 """
 from __future__ import annotations
 
@@ -14,6 +33,8 @@ from pathlib import PurePath
 from typing import Any
 
 import numpy as np
+
+from scipy.spatial import cKDTree
 
 from s2s_graph.errors import InputError
 
@@ -30,9 +51,23 @@ MAX_COORDINATE = 1e9
 #: scaled to that ratio runs every stage in about 30 s, one scaled to 1e5 took minutes in
 #: recover_topology. Our choice.
 MAX_SPAN_WIDTHS = 1e4
-#: Fraction of the bounding-box diagonal used as the default ink width.
+#: Fraction of the bounding-box diagonal used as the default ink width (``"diagonal"`` rule).
 _WIDTH_FRACTION = 0.01
 _WIDTH_RULE = "clip(0.01 * bounding-box diagonal, 0.01, 1.0) m"
+#: The default-width rules of sources without widths (module docstring).
+WIDTH_RULES = ("spacing", "diagonal")
+_SPACING_RULE = "clip(median spacing of nearby strokes / 1.5, max(0.01, diagonal / 1e4), 1.0) m"
+#: Resampling step of the spacing estimate, as a fraction of the diagonal (2 mm on a 1 m sketch:
+#: well below the centimetre spacings it measures), and the most samples it may make.
+_SPACING_STEP = 1 / 500
+_SPACING_MAX_SAMPLES = 50_000
+#: Nearest samples searched for one of another stroke: 64 covers ±32 steps (0.064 d) of a
+#: sample's own stroke, beyond the 0.05 d bound of a nearby stroke.
+_SPACING_NEIGHBOURS = 64
+#: Samples farther than this fraction of the diagonal from every other stroke are not beside one.
+_SPACING_REACH = 0.05
+#: Over-sketched strokes lie within the paper's matching radius, 1.5 inkWidths, of each other.
+_SPACING_RADII = 1.5
 #: Every optional field (paper name), in the order the writer lists them.
 _OPTIONAL_FIELDS: tuple[str, ...] = (*VERTEX_FIELDS, *STROKE_FIELDS)
 
@@ -55,6 +90,48 @@ def _default_width(positions: np.ndarray) -> float:
     return float(np.clip(_WIDTH_FRACTION * diagonal, *INK_WIDTH_RANGE))
 
 
+def _resampled(offsets: np.ndarray, positions: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
+    """Samples every *step* of arc length along each stroke (both ends kept) and their stroke index."""
+    samples, owner = [], []
+    for i in range(len(offsets) - 1):
+        points = positions[offsets[i]:offsets[i + 1]]
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
+        at = np.append(np.arange(0.0, arc[-1], step), arc[-1])
+        samples.append(np.stack([np.interp(at, arc, points[:, k]) for k in range(3)], axis=1))
+        owner.append(np.full(len(at), i, dtype=np.int64))
+    return np.concatenate(samples), np.concatenate(owner)
+
+
+def _spacing(offsets: np.ndarray, positions: np.ndarray) -> float | None:
+    """Median distance, metres, from the samples beside another stroke to its nearest sample
+    (module docstring), or None when no sample is beside another stroke."""
+    diagonal = float(np.linalg.norm(positions.max(axis=0) - positions.min(axis=0)))
+    if len(offsets) < 3 or not diagonal > 0:
+        return None
+    length = float(np.sum(np.linalg.norm(np.diff(positions, axis=0), axis=1)))
+    step = max(_SPACING_STEP * diagonal, length / _SPACING_MAX_SAMPLES)
+    samples, owner = _resampled(offsets, positions, step)
+    k = min(_SPACING_NEIGHBOURS, len(samples))
+    distance, index = cKDTree(samples).query(samples, k=k)
+    other = np.where(owner[index] != owner[:, None], distance, np.inf).min(axis=1)
+    beside = other[other <= _SPACING_REACH * diagonal]
+    return float(np.median(beside)) if len(beside) else None
+
+
+def _rule_width(offsets: np.ndarray, positions: np.ndarray, rule: str) -> tuple[float, str, dict[str, float]]:
+    """The width of *rule*, its description and what to add to the meta."""
+    if rule == "spacing":
+        spacing = _spacing(offsets, positions)
+        if spacing is not None:
+            diagonal = float(np.linalg.norm(positions.max(axis=0) - positions.min(axis=0)))
+            # a hair above d / MAX_SPAN_WIDTHS, so the span check's product does not round past d
+            low, high = max(INK_WIDTH_RANGE[0], diagonal / MAX_SPAN_WIDTHS * (1 + 1e-9)), INK_WIDTH_RANGE[1]
+            width = float(min(max(spacing / _SPACING_RADII, low), high))
+            return width, _SPACING_RULE, {"ink_width_spacing": spacing}
+        return _default_width(positions), f"{_WIDTH_RULE} (no strokes beside each other to measure a spacing)", {}
+    return _default_width(positions), _WIDTH_RULE, {}
+
+
 def _check_span(positions: np.ndarray, width: np.ndarray, *, name: str, sketch_id: str) -> None:
     """The sketch spans at most :data:`MAX_SPAN_WIDTHS` times its thinnest inkWidth."""
     if len(positions) == 0 or len(width) == 0:
@@ -67,16 +144,22 @@ def _check_span(positions: np.ndarray, width: np.ndarray, *, name: str, sketch_i
                          file=name or None, sketch=sketch_id, field="position")
 
 
-def _width_default(positions: np.ndarray, default_width: float | None, *, name: str) -> tuple[float, str]:
-    """The width to fill in and how it was chosen (the given *default_width* or the rule)."""
+def _width_default(offsets: np.ndarray, positions: np.ndarray, default_width: float | None, *, name: str,
+                   width_rule: str = "spacing") -> tuple[float, dict[str, Any]]:
+    """The width to fill in and the meta entries that say how it was chosen (the given
+    *default_width*, or *width_rule*)."""
+    if width_rule not in WIDTH_RULES:
+        raise InputError(f"expected width_rule in {'|'.join(WIDTH_RULES)}, got {width_rule!r}", file=name or None,
+                         field="inkWidth")
     if default_width is None:
-        return _default_width(positions), _WIDTH_RULE
+        width, rule, extra = _rule_width(offsets, positions, width_rule)
+        return width, {"ink_width_default": width, "ink_width_rule": rule, **extra}
     low, high = INK_WIDTH_RANGE
     if isinstance(default_width, bool) or not isinstance(default_width, (int, float)) \
             or not low <= default_width <= high:
         raise InputError(f"expected default_width in [{low}, {high}] m, got {default_width!r}", file=name or None,
                          field="inkWidth")
-    return float(default_width), "default_width parameter"
+    return float(default_width), {"ink_width_default": float(default_width), "ink_width_rule": "default_width parameter"}
 
 
 def _sketch_id(name: str) -> str:
@@ -194,6 +277,7 @@ def _polyline_sketch(
     source_format: str,
     default_width: float | None,
     skip_invalid_strokes: bool,
+    width_rule: str = "spacing",
     points_field: str = "position",
     with_time: bool = False,
 ) -> Sketch:
@@ -203,8 +287,8 @@ def _polyline_sketch(
     sketch must span at most :data:`MAX_SPAN_WIDTHS` times its width; a bad stroke raises
     :class:`InputError`, or is skipped and listed in ``meta["skipped_strokes"]`` when
     *skip_invalid_strokes*; *points_field* is the source's name of the vertices in messages.
-    ``ink_width`` is filled with the default width, recorded in
-    ``meta["ink_width_default"]`` (and how it was chosen in ``meta["ink_width_rule"]``).
+    ``ink_width`` is filled with the default width (*default_width*, or the *width_rule*),
+    recorded in ``meta["ink_width_default"]`` (and how it was chosen in ``meta["ink_width_rule"]``).
     """
     problems = []
     for stroke in strokes:
@@ -220,15 +304,9 @@ def _polyline_sketch(
     rows = [np.asarray(s.points, dtype=np.float64) for s in kept]
     positions = np.concatenate(rows)
     offsets = np.concatenate([[0], np.cumsum([len(r) for r in rows])]).astype(np.int64)
-    width, rule = _width_default(positions, default_width, name=name)
+    width, width_meta = _width_default(offsets, positions, default_width, name=name, width_rule=width_rule)
     _check_span(positions, np.array([width]), name=name, sketch_id=_sketch_id(name))
-    meta: dict[str, Any] = {
-        "source_format": source_format,
-        "file": name,
-        "units": "m",
-        "ink_width_default": width,
-        "ink_width_rule": rule,
-    }
+    meta: dict[str, Any] = {"source_format": source_format, "file": name, "units": "m", **width_meta}
     if skip_invalid_strokes:
         meta["skipped_strokes"] = skipped
     present = dict.fromkeys(_OPTIONAL_FIELDS, False)

@@ -26,6 +26,7 @@ def import_sketch(
     format: str = "auto",
     default_width: float | None = None,
     skip_invalid_strokes: bool = False,
+    width_rule: str = "spacing",
 ) -> Sketch:
     """Read *data* with the reader of its format.
 
@@ -41,10 +42,14 @@ def import_sketch(
         must be JSON: an object with ``"format": "s2s sketch v1"`` is ``s2s``, a list of
         objects with ``input_samples`` is a CASSIE sketch history (``cassie``).
     default_width : float, optional
-        Ink width in metres for sources that record none (see the readers); by default
-        ``clip(0.01 * d, 0.01, 1.0)`` metres, ``d`` the bounding-box diagonal of the sketch.
+        Ink width in metres for sources that record none (see the readers); by default the
+        *width_rule* chooses one.
     skip_invalid_strokes : bool
         Drop invalid strokes and list them in ``meta["skipped_strokes"]`` instead of raising.
+    width_rule : {"spacing", "diagonal"}
+        How the width is chosen without *default_width* (:mod:`nodes.sketch._defaults`):
+        ``spacing`` from the median distance between nearby strokes (over-sketched strokes lie
+        within 1.5 inkWidths of each other), ``diagonal`` ``clip(0.01 * d, 0.01, 1.0)`` metres.
 
     Returns
     -------
@@ -66,7 +71,8 @@ def import_sketch(
     # Named here, not in a module-level table, so the engine's code fingerprint reaches the readers.
     reader = {"s2s": read_s2s_json, "cassie": read_cassie_history, "curves": read_curves,
               "obj": read_obj_polylines}[chosen]
-    return reader(data, name=name, default_width=default_width, skip_invalid_strokes=skip_invalid_strokes)
+    return reader(data, name=name, default_width=default_width, skip_invalid_strokes=skip_invalid_strokes,
+                  width_rule=width_rule)
 
 
 def _detect(data: bytes, name: str) -> str:

@@ -17,6 +17,7 @@ def read_cassie_history(
     name: str = "",
     default_width: float | None = None,
     skip_invalid_strokes: bool = False,
+    width_rule: str = "spacing",
 ) -> Sketch:
     """Read the strokes of a CASSIE sketch history that were never deleted.
 
@@ -31,13 +32,16 @@ def read_cassie_history(
     name : str
         File name, used in error messages, ``meta["file"]`` and the sketch id (its stem).
     default_width : float, optional
-        Ink width in metres for every stroke. CASSIE records no width; without this,
-        ``clip(0.01 * d, 0.01, 1.0)`` metres is used, ``d`` being the diagonal of the
-        axis-aligned bounding box of all kept vertices.
+        Ink width in metres for every stroke. CASSIE records no width; without this, the
+        *width_rule* chooses one from the kept strokes.
     skip_invalid_strokes : bool
         Drop strokes that fail their checks (fewer than 2 samples, coordinates beyond 1e9 m,
         non-finite or non-numeric values, missing keys) and list them in ``meta["skipped_strokes"]`` as
         ``{"index", "id", "reason"}`` (index in the file's list) instead of raising.
+    width_rule : {"spacing", "diagonal"}
+        How the width is chosen without *default_width* (:mod:`nodes.sketch._defaults`):
+        ``spacing`` from the median distance between nearby strokes (over-sketched strokes lie
+        within 1.5 inkWidths of each other), ``diagonal`` ``clip(0.01 * d, 0.01, 1.0)`` metres.
 
     Returns
     -------
@@ -68,6 +72,7 @@ def read_cassie_history(
         source_format="cassie-history",
         default_width=default_width,
         skip_invalid_strokes=skip_invalid_strokes,
+        width_rule=width_rule,
         points_field="input_samples",
         with_time=True,
     )

@@ -13,6 +13,7 @@ def read_curves(
     name: str = "",
     default_width: float | None = None,
     skip_invalid_strokes: bool = False,
+    width_rule: str = "spacing",
 ) -> Sketch:
     """Read the polylines of a CASSIE ``.curves`` file.
 
@@ -26,14 +27,17 @@ def read_curves(
     name : str
         File name, used in error messages, ``meta["file"]`` and the sketch id (its stem).
     default_width : float, optional
-        Ink width in metres for every stroke. The format records none; without this,
-        ``clip(0.01 * d, 0.01, 1.0)`` metres is used, ``d`` being the diagonal of the
-        axis-aligned bounding box of all kept vertices.
+        Ink width in metres for every stroke. The format records none; without this, the
+        *width_rule* chooses one from the kept strokes.
     skip_invalid_strokes : bool
         Drop strokes that fail their checks (a bad ``v N`` header, a number of vertex lines
         other than N, fewer than 2 vertices, a line that is not three finite numbers, coordinates beyond 1e9 m) and
         list them in ``meta["skipped_strokes"]`` as ``{"index", "id", "reason"}`` instead of
         raising.
+    width_rule : {"spacing", "diagonal"}
+        How the width is chosen without *default_width* (:mod:`nodes.sketch._defaults`):
+        ``spacing`` from the median distance between nearby strokes (over-sketched strokes lie
+        within 1.5 inkWidths of each other), ``diagonal`` ``clip(0.01 * d, 0.01, 1.0)`` metres.
 
     Returns
     -------
@@ -73,6 +77,7 @@ def read_curves(
         source_format="cassie-curves",
         default_width=default_width,
         skip_invalid_strokes=skip_invalid_strokes,
+        width_rule=width_rule,
     )
 
 

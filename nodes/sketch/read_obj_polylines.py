@@ -13,6 +13,7 @@ def read_obj_polylines(
     name: str = "",
     default_width: float | None = None,
     skip_invalid_strokes: bool = False,
+    width_rule: str = "spacing",
 ) -> Sketch:
     """Read every ``l`` element of an OBJ file as one stroke.
 
@@ -29,13 +30,16 @@ def read_obj_polylines(
     name : str
         File name, used in error messages, ``meta["file"]`` and the sketch id (its stem).
     default_width : float, optional
-        Ink width in metres for every stroke. OBJ records none; without this,
-        ``clip(0.01 * d, 0.01, 1.0)`` metres is used, ``d`` being the diagonal of the
-        axis-aligned bounding box of all kept vertices.
+        Ink width in metres for every stroke. OBJ records none; without this, the
+        *width_rule* chooses one from the kept strokes.
     skip_invalid_strokes : bool
         Drop ``l`` elements that fail their checks (fewer than 2 vertices, an index that is
         not an integer or out of range, non-finite coordinates or beyond 1e9 m) and list them in
         ``meta["skipped_strokes"]`` as ``{"index", "id", "reason"}`` instead of raising.
+    width_rule : {"spacing", "diagonal"}
+        How the width is chosen without *default_width* (:mod:`nodes.sketch._defaults`):
+        ``spacing`` from the median distance between nearby strokes (over-sketched strokes lie
+        within 1.5 inkWidths of each other), ``diagonal`` ``clip(0.01 * d, 0.01, 1.0)`` metres.
 
     Returns
     -------
@@ -74,6 +78,7 @@ def read_obj_polylines(
         source_format="obj-polylines",
         default_width=default_width,
         skip_invalid_strokes=skip_invalid_strokes,
+        width_rule=width_rule,
     )
 
 

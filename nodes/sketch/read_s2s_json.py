@@ -97,6 +97,7 @@ def read_s2s_json(
     name: str = "",
     default_width: float | None = None,
     skip_invalid_strokes: bool = False,
+    width_rule: str = "spacing",
 ) -> Sketch:
     """Parse and validate an "s2s sketch v1" file.
 
@@ -121,15 +122,18 @@ def read_s2s_json(
         File name, used in error messages only (``meta`` is the file's own).
     default_width : float, optional
         Ink width in metres when the strokes carry no ``inkWidth``; it takes precedence over
-        ``meta.ink_width_default``. With neither, ``clip(0.01 * d, 0.01, 1.0)`` metres is
-        used (``d`` the bounding-box diagonal of all vertices). Ignored when strokes have
-        widths.
+        ``meta.ink_width_default``. With neither, the *width_rule* chooses one from the
+        strokes. Ignored when strokes have widths.
     skip_invalid_strokes : bool
         Drop strokes that fail their own checks (fewer than 2 vertices, wrong types,
         non-finite numbers, coordinates beyond 1e9 m, per-vertex arrays of different lengths, a non-unit
         quaternion, a singular canvas transform, an out-of-range value) and list them in ``meta["skipped_strokes"]`` as
         ``{"index", "id", "reason"}`` instead of raising for the first one. Problems of the
         whole file (mixed presence, duplicate ids, bad ground truth) still raise.
+    width_rule : {"spacing", "diagonal"}
+        How the width is chosen without *default_width* (:mod:`nodes.sketch._defaults`):
+        ``spacing`` from the median distance between nearby strokes (over-sketched strokes lie
+        within 1.5 inkWidths of each other), ``diagonal`` ``clip(0.01 * d, 0.01, 1.0)`` metres.
 
     Returns
     -------
@@ -167,7 +171,7 @@ def read_s2s_json(
     kept = [i for i in range(len(strokes)) if i not in problems]
     _check_kept(kept, [strokes[i]["id"] for i in kept], skipped, name=name)
     present = _presence([strokes[i] for i in kept], kept, document.get("present", {}), name=name)
-    return _build(document, kept, present, name=name, default_width=default_width,
+    return _build(document, kept, present, name=name, default_width=default_width, width_rule=width_rule,
                   skipped=skipped if skip_invalid_strokes else None)
 
 
@@ -426,7 +430,7 @@ def _codes(names: list[str], options: tuple[str, ...]) -> np.ndarray:
 
 
 def _build(document: dict[str, Any], kept: list[int], present: dict[str, bool], *, name: str,
-           default_width: float | None, skipped: list[dict[str, Any]] | None) -> Sketch:
+           default_width: float | None, width_rule: str, skipped: list[dict[str, Any]] | None) -> Sketch:
     """The sketch of the *kept* strokes (all checks passed)."""
     strokes = [document["strokes"][i] for i in kept]
     counts = [len(s["vertices"]["position"]) for s in strokes]
@@ -454,8 +458,9 @@ def _build(document: dict[str, Any], kept: list[int], present: dict[str, bool], 
                                  field="meta.ink_width_default")
             width = float(recorded)
         else:
-            width, meta["ink_width_rule"] = _width_default(positions, default_width, name=name)
-            meta["ink_width_default"] = width
+            offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+            width, width_meta = _width_default(offsets, positions, default_width, name=name, width_rule=width_rule)
+            meta.update(width_meta)
         arrays["ink_width"] = np.full(len(strokes), width, dtype=np.float64)
     _check_span(positions, arrays["ink_width"], name=name, sketch_id=document["id"])
     if skipped is not None:

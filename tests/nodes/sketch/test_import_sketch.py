@@ -36,6 +36,54 @@ def test_auto_detects_and_all_readers_share_the_default_width(data, name, source
     assert given.ink_width.tolist() == [0.5, 0.5] and given.meta["ink_width_default"] == 0.5
 
 
+def _parallel(gap: float, *, length: float = 1.0, copies: int = 2) -> bytes:
+    """.curves text of *copies* straight strokes of *length* m along x, *gap* m apart in y."""
+    rows = [[[0.0, k * gap, 0.0], [length, k * gap, 0.0]] for k in range(copies)]
+    return "".join("v 2\n" + "".join(" ".join(map(repr, v)) + "\n" for v in r) for r in rows).encode()
+
+
+def test_spacing_rule_is_the_distance_between_strokes_over_the_matching_radius():
+    # Two strokes 3 cm apart: every sample's nearest other sample is 3 cm away -> 3 cm / 1.5.
+    sketch = import_sketch(_parallel(0.03), "two.curves")
+    assert sketch.meta["ink_width_spacing"] == pytest.approx(0.03)
+    assert sketch.meta["ink_width_default"] == pytest.approx(0.02) and sketch.ink_width == pytest.approx([0.02] * 2)
+    assert sketch.meta["ink_width_rule"].startswith("clip(median spacing")
+    # The diagonal rule on the same strokes: 1 % of the 1.00045 m diagonal.
+    diagonal = import_sketch(_parallel(0.03), "two.curves", width_rule="diagonal")
+    assert diagonal.meta["ink_width_default"] == pytest.approx(0.01 * np.hypot(1.0, 0.03))
+    assert "ink_width_spacing" not in diagonal.meta
+
+
+def test_spacing_rule_scales_with_the_sketch():
+    small = import_sketch(_parallel(0.03, length=1.0, copies=3), "a.curves").meta["ink_width_default"]
+    large = import_sketch(_parallel(0.09, length=3.0, copies=3), "a.curves").meta["ink_width_default"]
+    assert large == pytest.approx(3 * small)
+
+
+def test_spacing_rule_median_ignores_a_stroke_drawn_alone():
+    # A third stroke 0.5 m away (beyond 5 % of the diagonal) has no sample beside another stroke.
+    text = _parallel(0.03) + b"v 2\n0.0 0.5 0.0\n1.0 0.5 0.0\n"
+    assert import_sketch(text, "three.curves").meta["ink_width_default"] == pytest.approx(0.02)
+
+
+def test_spacing_rule_falls_back_to_the_diagonal_without_nearby_strokes():
+    sketch = import_sketch(b"v 2\n0 0 0\n3 4 12\n", "one.curves")
+    assert sketch.meta["ink_width_default"] == pytest.approx(0.13)
+    assert "no strokes beside each other" in sketch.meta["ink_width_rule"]
+
+
+def test_spacing_rule_keeps_a_sketch_of_duplicated_strokes_importable():
+    # Spacing 0 (the same stroke twice) over 200 m: the width stays at least diagonal / 1e4.
+    sketch = import_sketch(_parallel(0.0, length=200.0), "dup.curves")
+    assert sketch.meta["ink_width_spacing"] == 0.0 and sketch.meta["ink_width_default"] == pytest.approx(0.02)
+
+
+@pytest.mark.parametrize("rule", ["", "Spacing", "bbox", None])
+def test_unknown_width_rule(rule):
+    with pytest.raises(InputError, match=r"expected width_rule in spacing\|diagonal, got"):
+        import_sketch(CURVES, "two.curves", width_rule=rule)
+
+
 def test_explicit_format_overrides_the_suffix():
     assert import_sketch(CURVES, "two.txt", format="curves").n_strokes == 2
     with pytest.raises(InputError, match=r"expected a CASSIE sketch history \(JSON\), got invalid JSON"):

@@ -15,7 +15,7 @@ def test_each_l_element_is_a_stroke():
         + "l 1 2 3\nvn 0 0 1\nl -1 -4  # the last and the first vertex defined so far\n"
         + "v 3 4 12 1.0\nl 4/1 5/2\nusemtl ink\ns off\n"
     )
-    sketch = read_obj_polylines(text.encode(), name=NAME)
+    sketch = read_obj_polylines(text.encode(), name=NAME, width_rule="diagonal")
     assert sketch.sketch_id == "chair" and sketch.stroke_id.tolist() == [0, 1, 2]
     assert sketch.vertex_counts().tolist() == [3, 2, 2]
     assert sketch.positions.tolist() == [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 0], [0, 1, 0], [3, 4, 12]]

@@ -36,7 +36,7 @@ def recover_topology(
     n_control_points: int = 4,
     regularization: float = 1e-3,
     min_isolated_length: float = 6.0,
-    min_spur_length: float = 10.0,
+    min_spur_length: float = 4.0,
     continuation_scale: float = 4.0,
     continuation_angle: float = np.pi / 6,
     snap_scale: float = 4.0,
@@ -178,10 +178,12 @@ def recover_topology(
         Unconnected curves shorter than this × their width are dropped, >= 0 (0 keeps
         all). Our choice: longer than the marks people add among their strokes (a few
         widths) and shorter than an edge worth drawing.
-    min_spur_length : float, default 10.0
+    min_spur_length : float, default 4.0
         Curves with one connection shorter than this × their width are dropped, >= 0 (0
-        keeps all). Our choice: 20 cm at 2 cm ink; an edge that short ending in the air is
-        rare in a building.
+        keeps all). Our choice: the remnants this is for (a piece of a zig-zag called Shape,
+        a hook beside an edge) are a few widths long, while on small objects drawn by people
+        (CASSIE's lamps and shoes at about 1 cm widths) edges of 5–10 widths ending in the
+        air are real; 10 dropped them.
 
     Returns
     -------

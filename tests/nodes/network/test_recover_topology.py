@@ -262,6 +262,10 @@ def test_short_unconnected_marks_are_dropped_and_listed():
     spur = recover_topology(_curves(touching))
     assert spur.n_curves == 2 and "a spur (one connection)" in spur.dropped[0]
     assert recover_topology(_curves(touching), min_spur_length=0.0).n_curves == 4  # kept: the leg split at the T
+    # a 6-width edge ending in the air is kept by default (a short edge of a small object)
+    longer = lines[:2] + [_seg([0.2 + 0.5 * W, 0.1, 0], [0.2 + 6.5 * W, 0.1, 0])]
+    assert recover_topology(_curves(longer)).n_curves == 4
+    assert recover_topology(_curves(longer), min_spur_length=10.0).n_curves == 2
     # a short curve between two curves (two connections) stays
     bridge = [_seg([0, 0, 0], [0, 0.2, 0]), _seg([6 * W, 0, 0], [6 * W, 0.2, 0]),
               _seg([0.5 * W, 0.1, 0], [5.5 * W, 0.1, 0])]

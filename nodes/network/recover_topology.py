@@ -34,7 +34,7 @@ def recover_topology(
     samples_per_width: float = 4.0,
     endpoint_fraction: float = 0.05,
     n_control_points: int = 4,
-    regularization: float = 1e-3,
+    regularization: float = 10.0,
     min_isolated_length: float = 6.0,
     min_spur_length: float = 4.0,
     continuation_scale: float = 4.0,
@@ -90,9 +90,13 @@ def recover_topology(
     end (cut or split) position and t_i the unit tangent there. This is the paper's plain
     norm, smoothed to ``sqrt(‖·‖² + ε²)`` with ε = 0.01 junction widths so BFGS has a
     gradient everywhere (lines through one point still have it as their exact minimum),
-    plus ``regularization × ‖p − mean‖² / w`` (w: thinnest curve at the junction), which
+    plus ``regularization × ‖(p − mean) / w‖²`` (w: thinnest curve at the junction), which
     makes the minimum unique when the tangents are parallel and keeps it near the ends
-    when they are almost parallel. As a safety net the point is pulled back onto the
+    when they are almost parallel. Each line term grows by at most 1 per width ``p``
+    moves, so the point lies within ``n / (2 × regularization)`` widths of the mean of the
+    n ends: the default 10 keeps it among the ends (the tangents of hand-drawn ends wobble
+    in their last centimetres, and the lines along them cross far from where the strokes
+    meet), 1e-3 gives the paper's point where the lines cross. As a safety net the point is pulled back onto the
     sphere of radius ``(max_i ‖p_i − mean‖ + 2 × radius_scale × w)`` around the mean if
     BFGS leaves it.
 
@@ -148,8 +152,11 @@ def recover_topology(
         (an assumption, the paper says "sufficiently close"); in [0, 0.5].
     n_control_points : int, default 4
         Control points of every output curve (>= 4; 4 is one cubic Bézier segment).
-    regularization : float, default 1e-3
-        Weight of the pull towards the mean of a junction's end positions, > 0.
+    regularization : float, default 10.0
+        Weight of the pull towards the mean of a junction's end positions, > 0 (see
+        **Junctions**). Our choice: measured on real (CASSIE) and simulated sketches against
+        1e-3, the near-paper placement, which put junctions 2–4 cm from where people's
+        strokes meet.
     continuation_scale : float, default 4.0
         Free ends facing each other (see **Continuations**) join when closer than this ×
         the thinner curve's width, >= 0 (0: never). Our choice: a stroke continuing

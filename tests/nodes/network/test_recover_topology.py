@@ -11,6 +11,8 @@ from nodes.network.recover_topology import recover_topology
 from s2s_graph.artifacts import Ragged
 
 W = 0.005  # inkWidth, metres
+#: The paper's junction placement (where the end tangents' lines cross): a negligible pull to the mean.
+PAPER = 1e-3
 
 
 def _fit(polyline, n_control: int = 6, n_points: int = 60) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -68,7 +70,7 @@ def _max_deviation(net: CurveNetwork, i: int, polyline: np.ndarray) -> float:
 def test_l_corner_with_a_gap_of_one_width_gets_one_junction_at_the_corner():
     a = W / np.sqrt(2)  # the two ends are 1 × W apart, each a / W from the corner (0, 0, 0)
     lines = [_seg([-0.2, 0, 0], [-a, 0, 0]), _seg([0, a, 0], [0, 0.2, 0])]
-    net = recover_topology(_curves(lines))
+    net = recover_topology(_curves(lines), regularization=PAPER)
     assert net.n_curves == 2
     junctions = np.flatnonzero(net.node_kind == JUNCTION)
     assert len(junctions) == 1 and np.sum(net.node_kind == FREE_END) == 2
@@ -84,11 +86,30 @@ def test_l_corner_with_a_gap_of_one_width_gets_one_junction_at_the_corner():
 
 def test_junction_is_where_the_tangent_lines_meet_not_the_mean_of_the_ends():
     lines = [_seg([-0.2, 0, 0], [-0.1 * W, 0, 0]), _seg([0, 1.2 * W, 0.0], [0, 0.2, 0])]  # ends 1.2 W apart
-    net = recover_topology(_curves(lines))
+    net = recover_topology(_curves(lines), regularization=PAPER)
     j = np.flatnonzero(net.node_kind == JUNCTION)
     assert len(j) == 1
     assert np.linalg.norm(net.node_positions[j[0]]) < 0.05 * W
     _assert_ends_on_nodes(net)
+
+
+def test_default_junction_stays_among_ends_whose_tangents_wobble():
+    # An L whose ends hook outwards over their last 2 widths (a hand-drawn stroke's end): the
+    # lines along the end tangents cross far from the corner; by default the junction stays
+    # within n / (2 × regularization) widths of the ends' mean, with 1e-3 it follows the lines.
+    hooked = [np.array([[-0.2, 0, 0], [-2.5 * W, 0, 0], [-0.5 * W, 0.6 * W, 0]]),
+              np.array([[0, 0.2, 0], [0, 2.5 * W, 0], [0.6 * W, 0.5 * W, 0]])]
+    mean = np.array([0.05 * W, 0.55 * W, 0])
+    default = recover_topology(_curves(hooked), reach_scale=0.0, snap_scale=0.0, continuation_scale=0.0)
+    paper = recover_topology(_curves(hooked), reach_scale=0.0, snap_scale=0.0, continuation_scale=0.0,
+                             regularization=PAPER)
+    for net in (default, paper):
+        assert len(np.flatnonzero(net.node_kind == JUNCTION)) == 1
+        _assert_ends_on_nodes(net)
+    at = {name: net.node_positions[np.flatnonzero(net.node_kind == JUNCTION)[0]]
+          for name, net in (("default", default), ("paper", paper))}
+    assert np.linalg.norm(at["default"] - mean) < 2 / (2 * 10.0) * W  # n = 2 ends
+    assert np.linalg.norm(at["paper"] - mean) > 0.3 * W
 
 
 def test_nearly_collinear_ends_meet_between_them_not_where_the_lines_cross():
@@ -126,7 +147,7 @@ def test_an_edge_drawn_as_two_strokes_stopping_short_becomes_one_curve():
 def test_an_end_stopping_short_of_a_curve_reaches_it_and_splits_it():
     # a T whose stem stops 3 widths (beyond the 1.5-width connection radius) short of the bar
     lines = [_seg([-0.2, 0, 0], [0.2, 0, 0]), _seg([0, 0.2, 0], [0, 3 * W, 0])]
-    net = recover_topology(_curves(lines))
+    net = recover_topology(_curves(lines), regularization=PAPER)
     j = np.flatnonzero(net.node_kind == JUNCTION)
     assert net.n_curves == 3 and len(j) == 1 and _degree(net)[j[0]] == 3
     assert np.linalg.norm(net.node_positions[j[0]]) < 0.5 * W
@@ -142,7 +163,7 @@ def test_an_end_stopping_short_of_a_curve_reaches_it_and_splits_it():
 def test_an_end_stopping_short_of_a_corner_snaps_to_its_junction():
     # an L meeting at the origin, and a third edge along z stopping 3 widths short of it
     lines = [_seg([0.2, 0, 0], [0, 0, 0]), _seg([0, 0, 0], [0, 0.2, 0]), _seg([0, 0, 0.2], [0, 0, 3 * W])]
-    net = recover_topology(_curves(lines))
+    net = recover_topology(_curves(lines), regularization=PAPER)
     j = np.flatnonzero(net.node_kind == JUNCTION)
     assert len(j) == 1 and _degree(net)[j[0]] == 3 and len(net.node_kind) == 4
     assert np.linalg.norm(net.node_positions[j[0]]) < 0.5 * W
@@ -163,7 +184,7 @@ def test_a_ring_of_arcs_is_not_merged_into_one_curve():
 
 def test_t_junction_splits_the_crossbar_and_three_curves_meet():
     lines = [_seg([-0.1, 0, 0], [0.1, 0, 0]), _seg([0, W, 0], [0, 0.2, 0])]
-    net = recover_topology(_curves(lines))
+    net = recover_topology(_curves(lines), regularization=PAPER)
     assert net.n_curves == 3
     junctions = np.flatnonzero(net.node_kind == JUNCTION)
     assert len(junctions) == 1 and np.sum(net.node_kind == FREE_END) == 3
@@ -223,7 +244,7 @@ def test_closed_triangle_gives_three_junctions_of_degree_two():
         a, b = vertices[i], vertices[(i + 1) % 3]
         t = (b - a) / np.linalg.norm(b - a)
         lines.append(_seg(a + 0.4 * W * t, b - 0.4 * W * t))
-    net = recover_topology(_curves(lines))
+    net = recover_topology(_curves(lines), regularization=PAPER)
     assert net.n_curves == 3
     assert np.all(net.node_kind == JUNCTION) and len(net.node_kind) == 3
     np.testing.assert_array_equal(_degree(net), [2, 2, 2])

@@ -18,7 +18,7 @@ def _shared_vertex(canvas_type: str, resolution: int) -> csr_matrix:
     """(t, t) sparse: triangles of a canvas mesh sharing a vertex (itself included), indices ascending.
 
     The mesh's connectivity does not depend on the transform, so it is computed once per
-    canvas type and tessellation.
+    canvas type and tessellation (a cache of a pure function: results never depend on it).
     """
     _, triangles = canvas_mesh(canvas_type, np.eye(4), resolution=resolution)
     t = len(triangles)
@@ -46,7 +46,8 @@ def _first_hits(origins, direction, vertices, triangles, ray, cand):
 
     Returns per ray the nearest accepted candidate (-1 on a miss) and its distance; equal
     distances go to the lower triangle index, so the answer depends on the candidate set
-    only, not on the order in which the float32 caster proposed them.
+    only, not on the order in which the float32 caster proposed them. Hand-written: open3d
+    casts in float32 only, and no library at hand tests float64 rays against given triangles.
     """
     n = len(origins)
     tri = vertices[triangles[cand]]  # (m, 3 corners, 3)

@@ -5,8 +5,8 @@ import numpy as np
 from nodes.tolerance import ZERO_LENGTH
 
 
-#: Share of the length-proportional end errors that overshoot (the end hooks, which mostly turn
-#: back, make more ends stop short).
+#: Share of the length-proportional end errors drawn as overshoots: above half, as the end hooks,
+#: which turn back, make many ends stop short.
 OVERSHOOT_SHARE = 0.75
 #: Gamma shape of those errors: below 1, so the tail is long (90th percentile ~4× the median, as
 #: real end gaps have).
@@ -80,8 +80,9 @@ def shape_path(
     wobble_spread : float
         Standard deviation of the logarithm of that factor.
     end_error_length : float
-        Mean further shortfall or overshoot at each end (gamma, :data:`END_ERROR_SHAPE`, overshooting with
-        probability :data:`OVERSHOOT_SHARE`), × the edge part's length; 0 draws nothing.
+        Mean further shortfall or overshoot at each end (gamma, :data:`END_ERROR_SHAPE`;
+        overshooting with probability :data:`OVERSHOOT_SHARE`, :data:`OVERSHOOT_GAIN` times
+        longer), × the edge part's length; 0 draws nothing.
 
     Returns
     -------
@@ -95,7 +96,7 @@ def shape_path(
     # junction imprecision: extend (overshoot) or trim (stop short) each end
     for at_start in (True, False):
         delta = rng.uniform(-end_error, end_error) * width
-        if end_error_length > 0:  # a long tail: most ends are close, a few far off (a shortfall a bit likelier)
+        if end_error_length > 0:  # a long tail: most ends are close to the junction, a few far off
             sign = OVERSHOOT_GAIN if rng.uniform() < OVERSHOOT_SHARE else -1.0
             delta += sign * rng.gamma(END_ERROR_SHAPE, end_error_length / END_ERROR_SHAPE) * length
         if delta > 0:

@@ -50,11 +50,18 @@ class InputError(S2SError):
     ) -> None:
         self.file, self.sketch, self.stroke, self.field = file, sketch, stroke, field
         where = [
-            f"{label} {value}"
+            f"{label} {_printable(value)}"
             for label, value in (("file", file), ("sketch", sketch), ("stroke", stroke), ("field", field))
             if value is not None
         ]
         super().__init__(f"{', '.join(where)}: {message}" if where else message)
+
+
+def _printable(value: object) -> str:
+    """*value* as text, quoted (``repr``) when it holds a line break or another control character,
+    so a key read from a file cannot split the one-line message."""
+    text = str(value)
+    return repr(text) if any(not c.isprintable() for c in text) else text
 
 
 def close_matches(name: str, candidates: Iterable[str]) -> str:

@@ -264,6 +264,7 @@ def test_s2s_document_with_one_value_replaced(path, value, delete, store):
 
 @FUZZ
 @given(value=json_values)
+@example(value={"\n": float("inf")})  # a key with a line break named as the field
 def test_any_json_document(value):
     data = json.dumps(value).encode()
     for name, fmt in (("any.json", "auto"), ("any.json", "s2s"), ("any.json", "cassie")):

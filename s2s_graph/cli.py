@@ -258,7 +258,7 @@ def build_parser() -> argparse.ArgumentParser:
                            help="claim lease against concurrent runs on one store (0: no claims)")
         if name in ("run", "sweep"):
             p.add_argument("--target", dest="targets", action="append", default=[], metavar="NAME",
-                           help="run only what this output or node needs (repeatable)")
+                           help="run only what this output or node needs; NAME@ITEM for one item's (repeatable)")
         if name == "sweep":
             p.add_argument("--metric", dest="metrics", action="append", default=[], metavar="NAME",
                            help="show only this metric (repeatable; default: all the job's metrics)")

@@ -36,6 +36,7 @@ from .pipeline import File, Job, SourceValue, Stored
 from .progress import Progress
 from .records import execution_entry, new_run_id, summarize
 from .store import Store, open_store
+from .targets import select
 
 SCHEDULERS = ("sync", "threads", "processes")
 
@@ -248,7 +249,8 @@ def run(
 ) -> dict[str, Any]:
     """Run *job* and return its run record (already written to the store).
 
-    With *targets* (output or node names) only the nodes they need run. *lease_s* is the
+    With *targets* (output or node names, or ``NAME@ITEM`` for one item's execution) only the
+    executions they need run (:func:`~s2s_graph.targets.select`). *lease_s* is the
     claim lease of :mod:`~s2s_graph.claims` (0: no claims, concurrent runs may duplicate work).
 
     The record holds ``summary`` (the counts ``s2s run --json`` prints) and one entry per
@@ -262,8 +264,7 @@ def run(
     started = time.perf_counter()
     prepared = prepare(job, store, overrides or {})
     if targets:
-        needed = job.pipeline.upstream(targets)
-        prepared = dataclasses.replace(prepared, specs=[s for s in prepared.specs if s.node.name in needed])
+        prepared = dataclasses.replace(prepared, specs=select(prepared.specs, job.pipeline, targets))
     refs, pending = resolve_cached(prepared.specs, store)
     bar_display = Progress(len(prepared.specs), enabled=progress, bar=bar)
     bar_display.add("cached", len(refs)) if refs else None

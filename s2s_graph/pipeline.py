@@ -137,6 +137,21 @@ class Pipeline:
             return "global"
         return "fan_in" if self.is_global[node_name] else "item"
 
+    def node_name(self, target: str) -> str:
+        """The node named *target*, or the node that writes the output *target*.
+
+        Raises
+        ------
+        PipelineError
+            A target that is neither an output nor a node (with close matches).
+        """
+        if target in self.producer:
+            return self.producer[target].name
+        if target in self.nodes:
+            return target
+        known = [*self.producer, *self.nodes]
+        raise PipelineError(f"unknown target '{target}'{close_matches(target, known)}; expected an output or a node name")
+
     def upstream(self, targets: Sequence[str]) -> set[str]:
         """Names of the nodes needed for *targets* (output or node names), themselves included.
 
@@ -145,16 +160,8 @@ class Pipeline:
         PipelineError
             A target that is neither an output nor a node (with close matches).
         """
-        known = [*self.producer, *self.nodes]
         needed: set[str] = set()
-        frontier = []
-        for t in targets:
-            if t in self.producer:
-                frontier.append(self.producer[t].name)
-            elif t in self.nodes:
-                frontier.append(t)
-            else:
-                raise PipelineError(f"unknown target '{t}'{close_matches(t, known)}; expected an output or a node name")
+        frontier = [self.node_name(t) for t in targets]
         while frontier:
             name = frontier.pop()
             if name not in needed:

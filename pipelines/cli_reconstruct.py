@@ -39,8 +39,11 @@ METRICS: dict[str, tuple[str, str, str]] = {
     "face_f1": ("surface_evaluation", "face_f1", "surface_scores"),
     "chamfer": ("surface_evaluation", "chamfer", "surface_scores"),
 }
-#: What the dataset run must make for the table and the reconstructions (``--only`` runs, ``report``).
+#: What the dataset run must make for the table and the reconstructions (``report`` of every sketch).
 TABLE_TARGETS = ("classifier", "counts", "network_scores", "surface_scores")
+#: What it must make per sketch when only a few are asked for: the classifier still learns from
+#: every sketch, but the networks and surfaces of the others are not built.
+SKETCH_TARGETS = ("counts", "network_evaluation", "surface_evaluation")
 NO_SCRIBBLES = "no Scribble strokes found: faces found by global cycle search"
 
 
@@ -317,6 +320,12 @@ def _dataset_run(args: argparse.Namespace, overrides: Overrides, targets: tuple[
     return store, record
 
 
+def table_targets(targets: tuple[str, ...], only: list[str]) -> tuple[str, ...]:
+    """*targets* with the dataset-wide scores replaced by the per-sketch evaluations of *only*."""
+    kept = tuple(t for t in targets if t not in ("counts", "network_scores", "surface_scores"))
+    return (*kept, *(f"{name}@{i}" for i in only for name in SKETCH_TARGETS))
+
+
 def reconstruct_sketches(args: argparse.Namespace, dataset_targets: tuple[str, ...], *,
                          only: Iterable[str] = (), targets: tuple[str, ...] = (), strict: bool = True,
                          ) -> tuple[Store, dict, dict]:
@@ -326,13 +335,15 @@ def reconstruct_sketches(args: argparse.Namespace, dataset_targets: tuple[str, .
     """
     dataset, _, job = _jobs()
     theirs, ours = split_overrides(args, job, dataset)
+    wanted = list(only)
+    if wanted and set(dataset_targets) >= set(TABLE_TARGETS):
+        dataset_targets = table_targets(dataset_targets, wanted)
     store, record = _dataset_run(args, theirs, dataset_targets or (), strict=strict)
     sketches = {e["item"]: e["outputs"]["sketch"] for e in record["executions"]
                 if e["node"] == "simulate_sketch" and e["outputs"]}
     classifier = _hash(record, "*", "classifier")
     if classifier is None:
         raise S2SError("the dataset's classifier could not be trained (see the failures above)")
-    wanted = list(only)
     unknown = [i for i in wanted if i not in record["items"]]
     if unknown:
         raise S2SError(f"expected sketch ids of dataset {args.dataset}, got unknown {unknown}"
@@ -374,7 +385,8 @@ COLUMNS = (("id", "id"), ("strokes", "strokes"), ("shape", "Shape"), ("scribble"
            ("seconds", "seconds"))
 
 
-def index_html(rows: list[dict[str, Any]], means: Mapping[str, Any] | None, *, title: str) -> str:
+def index_html(rows: list[dict[str, Any]], means: Mapping[str, Any] | None, *, title: str,
+               mean_label: str = "dataset mean") -> str:
     """The report page: one row per sketch (thumbnail and id linking its viewer), the metrics, the means."""
     head = "".join(f"<th>{html.escape(label)}</th>" for _, label in COLUMNS)
     body = []
@@ -392,7 +404,7 @@ def index_html(rows: list[dict[str, Any]], means: Mapping[str, Any] | None, *, t
     if means:
         cells = "".join(f"<td><b>{_cell(means.get(key), key)}</b></td>" if key in METRICS else "<td></td>"
                         for key, _ in COLUMNS[1:])
-        body.append(f"<tr><td></td><td><b>dataset mean</b></td>{cells}</tr>")
+        body.append(f"<tr><td></td><td><b>{html.escape(mean_label)}</b></td>{cells}</tr>")
     style = ("body{font-family:sans-serif;margin:1.5em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
              "padding:3px 6px;text-align:right;vertical-align:middle}td:nth-child(2){text-align:left}"
              ".w{text-align:left;font-size:small;color:#8a5a00;max-width:22em}")
@@ -425,7 +437,8 @@ def write_dataset_outputs(store: Store, record: dict, recon: dict, out: Path, *,
         rows.append({"id": item, "mode": counts.get("mode"), "archetype": counts.get("archetype"),
                      **report["counts"], **metrics, "seconds": report["seconds"]["total"],
                      "warnings": report["warnings"], "failed": report["failed"]})
-    (out / "index.html").write_text(index_html(rows, dataset_means(store, record), title=title), encoding="utf-8")
+    label, means = table_means(store, record, rows)
+    (out / "index.html").write_text(index_html(rows, means, title=title, mean_label=label), encoding="utf-8")
     return rows
 
 
@@ -437,6 +450,16 @@ def sketch_metrics(store: Store, record: Mapping[str, Any], item: str) -> dict[s
     """The table's GT metrics of one dataset sketch (None where a score is undefined or was not made)."""
     loaded = {name: _load(store, record, item, name) or {} for name in {m[0] for m in METRICS.values()}}
     return {column: _finite(loaded[source].get(key)) for column, (source, key, _) in METRICS.items()}
+
+
+def table_means(store: Store, record: Mapping[str, Any], rows: list[dict[str, Any]]) -> tuple[str, dict | None]:
+    """The table's last row: its label and the dataset means, or with only some sketches
+    reconstructed (no dataset-wide scores in *record*), the means of *rows*."""
+    means = dataset_means(store, record)
+    if means is not None or len(rows) == len(record["items"]):
+        return "dataset mean", means
+    mean = {k: [r[k] for r in rows if r.get(k) is not None] for k in METRICS}
+    return f"mean of {len(rows)}", {k: float(np.mean(v)) if v else None for k, v in mean.items()}
 
 
 def dataset_means(store: Store, record: Mapping[str, Any]) -> dict[str, float | None] | None:
@@ -488,7 +511,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(rows, indent=2))
     else:
-        print_table(rows, dataset_means(store, record))
+        print_table(rows, table_means(store, record, rows)[1])
     failed = record["summary"]["failed"] + recon["summary"]["failed"]
     print(f"s2s: dataset run {record['run_id']} ({record['summary']['computed']} computed, "
           f"{record['summary']['cached']} cached), reconstruction run {recon['run_id']} "

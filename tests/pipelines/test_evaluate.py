@@ -13,29 +13,12 @@ from scipy.spatial.distance import cdist
 from pipelines.dataset import dataset_job
 from s2s_graph.store import Store
 
-from .conftest import CASSIE, SMALL_GRIDS, artifact
+from .conftest import CASSIE, SIX, SIX_SETS, artifact
 
 pytestmark = pytest.mark.slow
 
-SIX = ["P02_03", "P03_03", "E02_01", "E01_03", "P10_02", "P04_02"]
-#: Folds small enough for six sketches (the defaults need more sketches than folds).
-SIX_SETS = [f"--set=items.only={json.dumps(SIX)}", "--set=train_classifier.n_folds=3",
-            "--set=train_classifier.cv_folds=2", "--set=ablation_study.cv_folds=2",
-            *(f"--set={n}.{p}={','.join(map(str, v))}" for n, ps in SMALL_GRIDS.items() for p, v in ps.items())]
 SUMMARY_KEYS = ("shape_ari", "junction_f1", "edge_f1", "curve_deviation", "scribble_ari", "face_f1", "face_f1_global",
                 "chamfer", "fscore_1pct", "runtime_s")
-
-
-@pytest.fixture(scope="module")
-def evaluated(tmp_path_factory):
-    from s2s_graph.cli import main
-
-    tmp = tmp_path_factory.mktemp("evaluate")
-    # the CASSIE sample stands in for the tuning set: the same job, its artifacts already computed for section 5
-    args = ["evaluate", "--store", str(tmp / "store"), "-o", str(tmp / "reports"), "--quiet", "--json",
-            "--scheduler", "processes", "--workers", "2", "--cassie-tuning", str(CASSIE), *SIX_SETS]
-    assert main(args) == 0
-    return tmp, args
 
 
 def test_report_files_and_summary_keys(evaluated, capsys):

@@ -1,4 +1,4 @@
-"""The curve network stages run on every dataset sketch and are scored against the ground truth
+"""The curve network stages run on a few dataset sketches and are scored against the ground truth
 (the dataset-wide figures go in the notes; targets are issue 5's, not asserted here)."""
 from __future__ import annotations
 
@@ -10,16 +10,18 @@ from scipy.interpolate import BSpline
 
 from nodes.network.network_scores import MEAN_KEYS
 
-from .conftest import SMALL_GRID_SETS, artifact
+from .conftest import RECONSTRUCTED, SIX, SIX_SETS, SMALL_GRID_SETS, artifact
 
 pytestmark = pytest.mark.slow
 
 
-def test_every_sketch_gets_a_scored_curve_network(built):
+def test_the_reconstructed_sketches_get_scored_curve_networks(built):
+    from nodes.network.network_scores import network_scores
+
     store, record = built
     assert record["summary"]["failed"] == 0
-    scores = artifact(store, record, "*", "network_scores")
-    assert scores["n_sketches"] == 47
+    scores = network_scores({i: artifact(store, record, i, "network_evaluation") for i in RECONSTRUCTED})
+    assert scores["n_sketches"] == len(RECONSTRUCTED)
     for k in MEAN_KEYS:
         values = [r[k] for r in scores["sketches"]]
         assert all(np.isfinite(values)) and min(values) >= 0, k
@@ -147,13 +149,14 @@ def test_network_cassie_cli_on_two_tuning_sketches(built, capsys):
     assert 0 <= final["patch_recall"] <= 1 and final["n_matched_patches"] <= final["n_graph_patches"]
 
 
-def test_network_report_cli_prints_the_table(built, capsys):
+def test_network_report_cli_prints_the_table(evaluated, capsys):
     from s2s_graph.cli import main
 
-    store, _ = built
-    assert main(["network", "report", "--store", store.url, "--scheduler", "sync", "--quiet", *SMALL_GRID_SETS]) == 0
+    tmp, _ = evaluated
+    base = ["network", "report", "--store", str(tmp / "store"), "--scheduler", "sync", "--quiet", *SIX_SETS]
+    assert main(base) == 0
     out = capsys.readouterr().out
-    assert "| P09_04 |" in out and "| **mean** |" in out
-    assert main(["network", "report", "--store", store.url, "--scheduler", "sync", "--quiet", "--json", *SMALL_GRID_SETS]) == 0
+    assert "| P02_03 |" in out and "| **mean** |" in out
+    assert main([*base, "--json"]) == 0
     scores = json.loads(capsys.readouterr().out)
-    assert scores["n_sketches"] == 47 and 0 <= scores["edge_f1"] <= 1
+    assert scores["n_sketches"] == len(SIX) and 0 <= scores["edge_f1"] <= 1

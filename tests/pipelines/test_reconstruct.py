@@ -114,7 +114,7 @@ def test_report_index(built, common, tmp_path):
     assert main(["report", "-o", str(out), "--only", ",".join(ids), *common]) == 0
     page = (out / "index.html").read_text()
     assert sorted(set(re.findall(r'href="([^"]+)/view\.html"', page))) == sorted(ids)
-    assert "dataset mean" in page
+    assert "mean of 3" in page  # three of the dataset's sketches: their mean, not the dataset's
     for i in ids:
         assert (out / i / "thumb.png").read_bytes().startswith(b"\x89PNG")
         assert "(g) ground truth" in (out / i / "view.html").read_text()

@@ -1,4 +1,4 @@
-"""The surfacing stages run on every dataset sketch and are scored against the ground truth
+"""The surfacing stages run on a few dataset sketches and are scored against the ground truth
 (the dataset-wide figures go in the notes; targets are issue 6's, not asserted here)."""
 from __future__ import annotations
 
@@ -10,15 +10,22 @@ import pytest
 from nodes.surface.evaluate_surface import evaluate_surface
 from nodes.surface.surface_scores import MEAN_KEYS
 
-from .conftest import SMALL_GRID_SETS, artifact
+from .conftest import RECONSTRUCTED, SIX, SIX_SETS, artifact
 
 pytestmark = pytest.mark.slow
 
 
-def test_every_sketch_gets_a_scored_surface(built):
+def _scores(store, record):
+    from nodes.surface.surface_scores import surface_scores
+
+    names = ("surface_evaluation", "global_surface_evaluation", "flat_surface_evaluation")
+    return surface_scores(*({i: artifact(store, record, i, n) for i in RECONSTRUCTED} for n in names))
+
+
+def test_the_reconstructed_sketches_get_scored_surfaces(built):
     store, record = built
-    scores = artifact(store, record, "*", "surface_scores")
-    assert scores["n_sketches"] == 47 and scores["n_empty"] == 0
+    scores = _scores(store, record)
+    assert scores["n_sketches"] == len(RECONSTRUCTED) and scores["n_empty"] == 0
     for k in MEAN_KEYS:
         values = [r[k] for r in scores["sketches"]]
         assert all(v is not None and 0 <= v <= 1 for v in values), k
@@ -29,7 +36,7 @@ def test_every_sketch_gets_a_scored_surface(built):
 
 def test_a_surface_score_recomputed_from_the_artifacts_matches(built):
     store, record = built
-    row = next(r for r in artifact(store, record, "*", "surface_scores")["sketches"] if r["id"] == "P03_02")
+    row = next(r for r in _scores(store, record)["sketches"] if r["id"] == "P03_02")
     again = evaluate_surface(artifact(store, record, "P03_02", "patches"),
                              artifact(store, record, "P03_02", "scribble_clusters"),
                              artifact(store, record, "P03_02", "sketch"))
@@ -49,14 +56,14 @@ def test_sketch_without_scribbles_uses_the_global_cycles(built):
     assert select_face_cycles(guided, glob, empty).method == "global"
 
 
-def test_surface_report_cli_prints_the_tables(built, capsys):
+def test_surface_report_cli_prints_the_tables(evaluated, capsys):
     from s2s_graph.cli import main
 
-    store, _ = built
-    assert main(["surface", "report", "--store", store.url, "--scheduler", "sync", "--quiet", *SMALL_GRID_SETS]) == 0
+    tmp, _ = evaluated
+    base = ["surface", "report", "--store", str(tmp / "store"), "--scheduler", "sync", "--quiet", *SIX_SETS]
+    assert main(base) == 0
     out = capsys.readouterr().out
-    assert "| Scribble-guided |" in out and "| P09_04 |" in out and "Openings or non-manifold" in out
-    assert main(["surface", "report", "--store", store.url, "--scheduler", "sync", "--quiet", "--json",
-                 *SMALL_GRID_SETS]) == 0
+    assert "| Scribble-guided |" in out and "| P02_03 |" in out and "Openings or non-manifold" in out
+    assert main([*base, "--json"]) == 0
     scores = json.loads(capsys.readouterr().out)
-    assert scores["n_sketches"] == 47 and 0 <= scores["face_f1_global"] <= 1
+    assert scores["n_sketches"] == len(SIX) and 0 <= scores["face_f1_global"] <= 1

@@ -1,6 +1,7 @@
 """Private helpers of :func:`~nodes.network.recover_topology.recover_topology` that join curves
 the paper's connection radius leaves apart: continuations between facing free ends, free ends
-snapped to a junction they point at, and merges of curves through smooth degree-2 junctions.
+snapped to a junction they point at, merges of curves through smooth degree-2 junctions, and
+short corner pieces of a stroke absorbed into the junction they lead to.
 Written by hand: no library edits a curve network.
 """
 from __future__ import annotations
@@ -83,6 +84,45 @@ def continuations(sampled, width: np.ndarray, conn_slot: np.ndarray, scale: floa
             used.update((a, b))
             out.append((a, b))
     return np.array(out, np.int64).reshape(-1, 2)
+
+
+def absorb_corner_hooks(pieces, ends, polylines, sampled, strokes, limit: np.ndarray):
+    """Pieces, end nodes and polylines without the hooks a corner cut made into pieces.
+
+    A piece shorter than ``limit[c]`` (arc length, c its curve) running from a node of
+    degree 2, where it meets a piece of a curve sharing one of its strokes, to a node of
+    degree >= 3 is left out, and that other piece ends at the degree->= 3 node instead (its
+    refit extends it there in a straight line). Degree-2 nodes are visited in ascending
+    order, degrees updated after each change; a piece whose other end already is that node
+    keeps its hook (it would close a loop).
+    """
+    ends = [list(e) for e in ends]
+    incident: dict[int, set[tuple[int, int]]] = {}
+    for row, e in enumerate(ends):
+        for side in (0, 1):
+            incident.setdefault(e[side], set()).add((row, side))
+    gone = np.zeros(len(pieces), bool)
+    for node in sorted(incident):
+        here = sorted(incident[node])
+        if len(here) != 2 or here[0][0] == here[1][0]:
+            continue
+        (r0, s0), (r1, s1) = here
+        shared = set(np.asarray(strokes[pieces[r0][0]]).tolist()) & set(np.asarray(strokes[pieces[r1][0]]).tolist())
+        if not shared:
+            continue
+        for (short, side), (keep, keep_side) in (((r0, s0), (r1, s1)), ((r1, s1), (r0, s0))):
+            c, ua, ub = pieces[short][:3]
+            far = ends[short][1 - side]
+            if (float(sampled.s_at(c, ub) - sampled.s_at(c, ua)) < limit[c] and len(incident[far]) >= 3
+                    and far != ends[keep][1 - keep_side]):
+                gone[short] = True
+                incident[far].discard((short, 1 - side))
+                incident[far].add((keep, keep_side))
+                incident[node] = set()
+                ends[keep][keep_side] = far
+                break
+    rows = np.flatnonzero(~gone)
+    return [pieces[k] for k in rows], [tuple(ends[k]) for k in rows], [polylines[k] for k in rows]
 
 
 def merge_chains(pieces, ends, kinds, sampled, angle: float) -> list[list[tuple[int, bool]]]:

@@ -10,6 +10,7 @@ from scipy.sparse.csgraph import connected_components
 from s2s_graph.artifacts import Ragged
 
 from ._joins import (
+    absorb_corner_hooks,
     continuations,
     fit_chain,
     merge_chains,
@@ -44,6 +45,7 @@ def recover_topology(
     reach_scale: float = 4.0,
     reach_angle: float = np.pi / 2,
     reach_parallel: float = np.pi / 6,
+    corner_hook_length: float = 6.0,
 ) -> CurveNetwork:
     """Join curves that nearly meet at junctions, split curves at T-junctions, refit them.
 
@@ -124,6 +126,13 @@ def recover_topology(
     polyline by more than half its width (a bend that 4 control points cannot follow).
     Our addition; a square's corners (degree 2, turning 90°) stay nodes.
 
+    **Corner hooks.** A stroke cut at a corner (``preprocess_shape_strokes``) whose short
+    end piece, under ``corner_hook_length`` × its width, runs from that corner to a junction
+    of three or more curve ends is a hooked end, not two edges: the piece is left out and the
+    stroke's other piece ends at that junction (its refit extends it there), so the corner is
+    no node. Our addition: the corner cut sees a turn over 2 widths, and hand-drawn ends bend
+    as they reach the curve they meet; the hook filter catches only turns beyond 90°.
+
     **Marks.** A curve without any connection and shorter than ``min_isolated_length`` ×
     its width is left out of the network (listed in ``dropped``): a dot, tick or hatch
     the classifier called Shape (it knows only Shape and Scribble), not an edge. So is a
@@ -137,7 +146,7 @@ def recover_topology(
     the pieces of a split curve in parameter order, each keeping its curve's width and
     stroke ids; a merged chain takes the place of its first piece, with the union of its
     pieces' stroke ids and their length-weighted mean width. Nodes no curve ends at (merged
-    junctions, snapped free ends) are left out.
+    junctions, snapped free ends, absorbed corners) are left out.
 
     Parameters
     ----------
@@ -181,6 +190,11 @@ def recover_topology(
     reach_parallel : float, default π / 6
         Least angle between the end's tangent and the reached curve's, radians in
         [0, π / 2] (0: no test).
+    corner_hook_length : float, default 6.0
+        Corner pieces shorter than this × their width that lead to a junction are absorbed
+        into it (see **Corner hooks**), >= 0 (0: never). Our choice: as long as the marks of
+        ``min_isolated_length``; measured against 0, 4 and 8 on the CASSIE tuning sketches and
+        the simulated dataset.
     min_isolated_length : float, default 6.0
         Unconnected curves shorter than this × their width are dropped, >= 0 (0 keeps
         all). Our choice: longer than the marks people add among their strokes (a few
@@ -207,6 +221,8 @@ def recover_topology(
         raise ValueError(f"expected min_isolated_length >= 0, got {min_isolated_length}")
     if not (np.isfinite(min_spur_length) and min_spur_length >= 0):
         raise ValueError(f"expected min_spur_length >= 0, got {min_spur_length}")
+    if not (np.isfinite(corner_hook_length) and corner_hook_length >= 0):
+        raise ValueError(f"expected corner_hook_length >= 0, got {corner_hook_length}")
     if not (np.isfinite(continuation_scale) and continuation_scale >= 0):
         raise ValueError(f"expected continuation_scale >= 0, got {continuation_scale}")
     if not (np.isfinite(continuation_angle) and 0 <= continuation_angle <= np.pi / 2):
@@ -247,7 +263,7 @@ def recover_topology(
                 min_spur_length=0.0,
                 continuation_scale=continuation_scale, continuation_angle=continuation_angle,
                 snap_scale=snap_scale, snap_angle=snap_angle, reach_scale=reach_scale, reach_angle=reach_angle,
-                reach_parallel=reach_parallel,
+                reach_parallel=reach_parallel, corner_hook_length=corner_hook_length,
             )
             return dataclasses.replace(network, dropped=dropped)
 
@@ -358,6 +374,9 @@ def recover_topology(
         k1 = half + int(np.argmin(np.linalg.norm(points[half:] - end, axis=1))) if constrained[sb] else n - 1
         polylines.append(points[k0 : k1 + 1])
     ends = [(int(node_of_slot[sa]), int(node_of_slot[sb])) for _, _, _, sa, sb in pieces]
+    if corner_hook_length > 0:
+        pieces, ends, polylines = absorb_corner_hooks(pieces, ends, polylines, sampled, curves.strokes,
+                                                      corner_hook_length * width)
     knot_vector = clamped_knots(n_control_points)
     chains = merge_chains(pieces, ends, kinds, sampled, continuation_angle)
     rows: list[tuple[int, int, np.ndarray, float, np.ndarray]] = []  # start, end, control, width, strokes
@@ -368,7 +387,7 @@ def recover_topology(
                         for step in chain)
         else:
             rows.append(fitted)
-    # Nodes no curve ends at any more (merged junctions) are dropped; the rest keep their order.
+    # Nodes no curve ends at any more (merged junctions, absorbed corners) are dropped; the rest keep their order.
     used = np.zeros(n_nodes, bool)
     for a, b, *_ in rows:
         used[[a, b]] = True

@@ -1,6 +1,8 @@
 """Tests of topology recovery on hand-made curves."""
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from scipy.interpolate import BSpline, make_lsq_spline
@@ -172,6 +174,35 @@ def test_an_end_stopping_short_of_a_corner_snaps_to_its_junction():
     # an end passing by the corner, pointing away from it, is not snapped
     away = lines[:2] + [_seg([3 * W, 0.2, 3 * W], [3 * W, 0.1, 3 * W])]
     assert np.sum(recover_topology(_curves(away)).node_kind == FREE_END) == 4
+
+
+def _hooked_stem(strokes) -> EdgeCurves:
+    """A crossbar along x, and a stem coming down along y that bends 51° three widths before it
+    reaches the crossbar: the stem's two pieces (cut at the bend) are curves 1 and 2."""
+    corner = np.array([0.012, 0.012, 0.0])
+    lines = [_seg([-0.1, 0, 0], [0.1, 0, 0]), _seg([0.012, 0.2, 0], corner), _seg(corner, [0, 0.5 * W, 0])]
+    curves = _curves(lines)
+    return dataclasses.replace(curves, strokes=Ragged.from_list([np.array(s) for s in strokes], dtype=np.int64))
+
+
+def test_a_short_corner_piece_into_a_junction_is_absorbed_into_it():
+    net = recover_topology(_hooked_stem([[1], [2], [2]]))
+    assert net.n_curves == 3 and sorted(_degree(net).tolist()) == [1, 1, 1, 3]
+    j = int(np.flatnonzero(_degree(net) == 3)[0])
+    assert np.linalg.norm(net.node_positions[j]) < W  # on the crossbar, where the hook met it
+    stem = [i for i in range(3) if net.strokes[i].tolist() == [2]]
+    assert len(stem) == 1 and j in net.curve_nodes[stem[0]]
+    _assert_ends_on_nodes(net)
+    # off, or a hook longer than the limit (3 widths against 2): the bend stays a node of degree 2
+    for kwargs in ({"corner_hook_length": 0.0}, {"corner_hook_length": 2.0}):
+        kept = recover_topology(_hooked_stem([[1], [2], [2]]), **kwargs)
+        assert kept.n_curves == 4 and sorted(_degree(kept).tolist()) == [1, 1, 1, 2, 3]
+
+
+def test_a_short_piece_of_another_stroke_is_an_edge_not_a_hook():
+    # the same shape, the short piece drawn by another stroke: nothing is absorbed
+    net = recover_topology(_hooked_stem([[1], [2], [3]]))
+    assert net.n_curves == 4 and sorted(_degree(net).tolist()) == [1, 1, 1, 2, 3]
 
 
 def test_a_ring_of_arcs_is_not_merged_into_one_curve():
@@ -356,6 +387,8 @@ def test_n_control_points_sets_the_output_spline_size():
     ({"n_control_points": True}, r"expected an integer n_control_points >= 4, got True"),
     ({"regularization": 0.0}, r"expected regularization > 0, got 0.0"),
     ({"min_isolated_length": -1.0}, r"expected min_isolated_length >= 0, got -1.0"),
+    ({"corner_hook_length": -1.0}, r"expected corner_hook_length >= 0, got -1.0"),
+    ({"corner_hook_length": float("inf")}, r"expected corner_hook_length >= 0, got inf"),
     ({"continuation_scale": -1.0}, r"expected continuation_scale >= 0, got -1.0"),
     ({"continuation_angle": 2.0}, r"expected continuation_angle in \[0, pi/2\], got 2.0"),
     ({"snap_scale": -1.0}, r"expected snap_scale >= 0, got -1.0"),

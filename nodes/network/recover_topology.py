@@ -46,6 +46,7 @@ def recover_topology(
     reach_angle: float = np.pi / 2,
     reach_parallel: float = np.pi / 6,
     corner_hook_length: float = 6.0,
+    split_merge_scale: float = 1.0,
 ) -> CurveNetwork:
     """Join curves that nearly meet at junctions, split curves at T-junctions, refit them.
 
@@ -67,8 +68,8 @@ def recover_topology(
     closest point (a no-op for a curve ending short of the other, a trim of an overshoot
     otherwise; with several connections on one end the innermost cut wins). Otherwise the
     curve is split there (T-junction). Split points on one curve closer than
-    ``radius_scale × w_i`` in arc length (chained) are merged into one at their mean arc
-    length.
+    ``split_merge_scale × w_i`` in arc length (chained) are merged into one at their mean
+    arc length.
 
     **Reach.** A free end (no connection within the near-end arc length above) pointing at
     another curve within ``reach_scale × min(w_i, w_j)`` — the direction from the end to
@@ -190,6 +191,11 @@ def recover_topology(
     reach_parallel : float, default π / 6
         Least angle between the end's tangent and the reached curve's, radians in
         [0, π / 2] (0: no test).
+    split_merge_scale : float, default 1.0
+        Split points on one curve closer than this × its width (arc length) are one, >= 0.
+        Our choice: the ends of two curves meeting a curve that far apart touch under the ink;
+        farther apart they are two junctions, as where a curve crosses two others drawn close
+        together (the connection radius, 1.5, merged such junctions in real sketches).
     corner_hook_length : float, default 6.0
         Corner pieces shorter than this × their width that lead to a junction are absorbed
         into it (see **Corner hooks**), >= 0 (0: never). Our choice: as long as the marks of
@@ -221,6 +227,8 @@ def recover_topology(
         raise ValueError(f"expected min_isolated_length >= 0, got {min_isolated_length}")
     if not (np.isfinite(min_spur_length) and min_spur_length >= 0):
         raise ValueError(f"expected min_spur_length >= 0, got {min_spur_length}")
+    if not (np.isfinite(split_merge_scale) and split_merge_scale >= 0):
+        raise ValueError(f"expected split_merge_scale >= 0, got {split_merge_scale}")
     if not (np.isfinite(corner_hook_length) and corner_hook_length >= 0):
         raise ValueError(f"expected corner_hook_length >= 0, got {corner_hook_length}")
     if not (np.isfinite(continuation_scale) and continuation_scale >= 0):
@@ -264,6 +272,7 @@ def recover_topology(
                 continuation_scale=continuation_scale, continuation_angle=continuation_angle,
                 snap_scale=snap_scale, snap_angle=snap_angle, reach_scale=reach_scale, reach_angle=reach_angle,
                 reach_parallel=reach_parallel, corner_hook_length=corner_hook_length,
+                split_merge_scale=split_merge_scale,
             )
             return dataclasses.replace(network, dropped=dropped)
 
@@ -293,7 +302,7 @@ def recover_topology(
         records = sorted(split_records[c])
         groups: list[list[tuple[float, int, int]]] = []
         for record in records:
-            if groups and record[0] - groups[-1][-1][0] <= own_radius[c]:
+            if groups and record[0] - groups[-1][-1][0] <= split_merge_scale * width[c]:
                 groups[-1].append(record)
             else:
                 groups.append([record])

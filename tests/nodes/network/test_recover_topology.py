@@ -241,6 +241,18 @@ def test_crossing_curves_split_both_into_a_degree_four_junction():
     _assert_ends_on_nodes(net)
 
 
+def test_a_curve_crossing_two_curves_1_3_widths_apart_gets_two_junctions():
+    # the two crossers pass 0.7 W above and below the host, 1.9 W from each other
+    lines = [_seg([-0.1, 0, 0], [0.1, 0, 0]), _seg([0, -0.1, 0.7 * W], [0, 0.1, 0.7 * W]),
+             _seg([1.3 * W, -0.1, -0.7 * W], [1.3 * W, 0.1, -0.7 * W])]
+    net = recover_topology(_curves(lines))
+    assert net.n_curves == 7 and sorted(_degree(net).tolist()) == [1] * 6 + [4, 4]
+    _assert_ends_on_nodes(net)
+    # split points closer than split_merge_scale widths on the host are one: a single junction
+    merged = recover_topology(_curves(lines), split_merge_scale=1.5)
+    assert merged.n_curves == 6 and sorted(_degree(merged).tolist()) == [1] * 6 + [6]
+
+
 def test_three_curves_meeting_at_a_y_give_one_junction_of_degree_three():
     directions = [np.array([np.cos(a), np.sin(a), 0.0]) for a in np.deg2rad([90, 210, 330])]
     lines = [_seg(0.5 * W * d, 0.15 * d) for d in directions]  # ends 0.87 W apart
@@ -388,6 +400,8 @@ def test_n_control_points_sets_the_output_spline_size():
     ({"regularization": 0.0}, r"expected regularization > 0, got 0.0"),
     ({"min_isolated_length": -1.0}, r"expected min_isolated_length >= 0, got -1.0"),
     ({"corner_hook_length": -1.0}, r"expected corner_hook_length >= 0, got -1.0"),
+    ({"split_merge_scale": -0.5}, r"expected split_merge_scale >= 0, got -0.5"),
+    ({"split_merge_scale": float("nan")}, r"expected split_merge_scale >= 0, got nan"),
     ({"corner_hook_length": float("inf")}, r"expected corner_hook_length >= 0, got inf"),
     ({"continuation_scale": -1.0}, r"expected continuation_scale >= 0, got -1.0"),
     ({"continuation_angle": 2.0}, r"expected continuation_angle in \[0, pi/2\], got 2.0"),

@@ -36,7 +36,7 @@ def recover_topology(
     endpoint_fraction: float = 0.05,
     n_control_points: int = 4,
     regularization: float = 10.0,
-    min_isolated_length: float = 6.0,
+    min_isolated_length: float = 4.5,
     min_spur_length: float = 4.0,
     continuation_scale: float = 4.0,
     continuation_angle: float = np.pi / 6,
@@ -198,13 +198,15 @@ def recover_topology(
         together (the connection radius, 1.5, merged such junctions in real sketches).
     corner_hook_length : float, default 6.0
         Corner pieces shorter than this × their width that lead to a junction are absorbed
-        into it (see **Corner hooks**), >= 0 (0: never). Our choice: as long as the marks of
-        ``min_isolated_length``; measured against 0, 4 and 8 on the CASSIE tuning sketches and
-        the simulated dataset.
-    min_isolated_length : float, default 6.0
+        into it (see **Corner hooks**), >= 0 (0: never). Our choice: about the length of the
+        marks of ``min_isolated_length``; measured against 0, 4 and 8 on the CASSIE tuning
+        sketches and the simulated dataset.
+    min_isolated_length : float, default 4.5
         Unconnected curves shorter than this × their width are dropped, >= 0 (0 keeps
-        all). Our choice: longer than the marks people add among their strokes (a few
-        widths) and shorter than an edge worth drawing.
+        all; the paper builds a curve from every cluster). Our choice: longer than the marks
+        people add among their strokes (a few widths) and shorter than the 5–8-width details
+        people draw apart from the rest on small objects (CASSIE's lamps and shoes); 6
+        dropped those, 3 kept more marks on the simulated dataset.
     min_spur_length : float, default 4.0
         Curves with one connection shorter than this × their width are dropped, >= 0 (0
         keeps all). Our choice: the remnants this is for (a piece of a zig-zag called Shape,

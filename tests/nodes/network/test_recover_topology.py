@@ -321,6 +321,10 @@ def test_short_unconnected_marks_are_dropped_and_listed():
     assert len(net.dropped) == 1 and net.dropped[0].startswith("curve 2 (strokes [20, 21]): unconnected")
     assert recover_topology(_curves(lines), min_isolated_length=0.0).n_curves == 4
     assert recover_topology(_curves(lines), min_isolated_length=10.0).n_curves == 2
+    # a 5-width detail drawn apart is kept by default, dropped below 6 widths
+    detail = lines[:2] + [_seg([0.1, 0.1, 0], [0.1 + 5 * W, 0.1, 0])]
+    assert recover_topology(_curves(detail)).n_curves == 3
+    assert recover_topology(_curves(detail), min_isolated_length=6.0).n_curves == 2
     # a short curve touching the network at one end is a spur: dropped below min_spur_length
     touching = lines[:2] + [_seg([0.2 + 0.5 * W, 0.1, 0], [0.2 + 4 * W, 0.1, 0])]
     spur = recover_topology(_curves(touching))

@@ -1,6 +1,8 @@
 """Tests of topology recovery on hand-made curves."""
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from scipy.interpolate import BSpline, make_lsq_spline
@@ -174,6 +176,35 @@ def test_an_end_stopping_short_of_a_corner_snaps_to_its_junction():
     assert np.sum(recover_topology(_curves(away)).node_kind == FREE_END) == 4
 
 
+def _hooked_stem(strokes) -> EdgeCurves:
+    """A crossbar along x, and a stem coming down along y that bends 51° three widths before it
+    reaches the crossbar: the stem's two pieces (cut at the bend) are curves 1 and 2."""
+    corner = np.array([0.012, 0.012, 0.0])
+    lines = [_seg([-0.1, 0, 0], [0.1, 0, 0]), _seg([0.012, 0.2, 0], corner), _seg(corner, [0, 0.5 * W, 0])]
+    curves = _curves(lines)
+    return dataclasses.replace(curves, strokes=Ragged.from_list([np.array(s) for s in strokes], dtype=np.int64))
+
+
+def test_a_short_corner_piece_into_a_junction_is_absorbed_into_it():
+    net = recover_topology(_hooked_stem([[1], [2], [2]]))
+    assert net.n_curves == 3 and sorted(_degree(net).tolist()) == [1, 1, 1, 3]
+    j = int(np.flatnonzero(_degree(net) == 3)[0])
+    assert np.linalg.norm(net.node_positions[j]) < W  # on the crossbar, where the hook met it
+    stem = [i for i in range(3) if net.strokes[i].tolist() == [2]]
+    assert len(stem) == 1 and j in net.curve_nodes[stem[0]]
+    _assert_ends_on_nodes(net)
+    # off, or a hook longer than the limit (3 widths against 2): the bend stays a node of degree 2
+    for kwargs in ({"corner_hook_length": 0.0}, {"corner_hook_length": 2.0}):
+        kept = recover_topology(_hooked_stem([[1], [2], [2]]), **kwargs)
+        assert kept.n_curves == 4 and sorted(_degree(kept).tolist()) == [1, 1, 1, 2, 3]
+
+
+def test_a_short_piece_of_another_stroke_is_an_edge_not_a_hook():
+    # the same shape, the short piece drawn by another stroke: nothing is absorbed
+    net = recover_topology(_hooked_stem([[1], [2], [3]]))
+    assert net.n_curves == 4 and sorted(_degree(net).tolist()) == [1, 1, 1, 2, 3]
+
+
 def test_a_ring_of_arcs_is_not_merged_into_one_curve():
     # four quarter circles meeting end to end, smoothly: a closed chain stays four curves
     arcs = [np.stack([np.cos(t), np.sin(t), 0 * t], axis=1) * 0.1
@@ -208,6 +239,18 @@ def test_crossing_curves_split_both_into_a_degree_four_junction():
     assert len(junctions) == 1 and _degree(net)[junctions[0]] == 4
     assert np.linalg.norm(net.node_positions[junctions[0]] - [0, 0, 0.1 * W]) < 0.5 * W
     _assert_ends_on_nodes(net)
+
+
+def test_a_curve_crossing_two_curves_1_3_widths_apart_gets_two_junctions():
+    # the two crossers pass 0.7 W above and below the host, 1.9 W from each other
+    lines = [_seg([-0.1, 0, 0], [0.1, 0, 0]), _seg([0, -0.1, 0.7 * W], [0, 0.1, 0.7 * W]),
+             _seg([1.3 * W, -0.1, -0.7 * W], [1.3 * W, 0.1, -0.7 * W])]
+    net = recover_topology(_curves(lines))
+    assert net.n_curves == 7 and sorted(_degree(net).tolist()) == [1] * 6 + [4, 4]
+    _assert_ends_on_nodes(net)
+    # split points closer than split_merge_scale widths on the host are one: a single junction
+    merged = recover_topology(_curves(lines), split_merge_scale=1.5)
+    assert merged.n_curves == 6 and sorted(_degree(merged).tolist()) == [1] * 6 + [6]
 
 
 def test_three_curves_meeting_at_a_y_give_one_junction_of_degree_three():
@@ -278,6 +321,10 @@ def test_short_unconnected_marks_are_dropped_and_listed():
     assert len(net.dropped) == 1 and net.dropped[0].startswith("curve 2 (strokes [20, 21]): unconnected")
     assert recover_topology(_curves(lines), min_isolated_length=0.0).n_curves == 4
     assert recover_topology(_curves(lines), min_isolated_length=10.0).n_curves == 2
+    # a 5-width detail drawn apart is kept by default, dropped below 6 widths
+    detail = lines[:2] + [_seg([0.1, 0.1, 0], [0.1 + 5 * W, 0.1, 0])]
+    assert recover_topology(_curves(detail)).n_curves == 3
+    assert recover_topology(_curves(detail), min_isolated_length=6.0).n_curves == 2
     # a short curve touching the network at one end is a spur: dropped below min_spur_length
     touching = lines[:2] + [_seg([0.2 + 0.5 * W, 0.1, 0], [0.2 + 4 * W, 0.1, 0])]
     spur = recover_topology(_curves(touching))
@@ -356,6 +403,10 @@ def test_n_control_points_sets_the_output_spline_size():
     ({"n_control_points": True}, r"expected an integer n_control_points >= 4, got True"),
     ({"regularization": 0.0}, r"expected regularization > 0, got 0.0"),
     ({"min_isolated_length": -1.0}, r"expected min_isolated_length >= 0, got -1.0"),
+    ({"corner_hook_length": -1.0}, r"expected corner_hook_length >= 0, got -1.0"),
+    ({"split_merge_scale": -0.5}, r"expected split_merge_scale >= 0, got -0.5"),
+    ({"split_merge_scale": float("nan")}, r"expected split_merge_scale >= 0, got nan"),
+    ({"corner_hook_length": float("inf")}, r"expected corner_hook_length >= 0, got inf"),
     ({"continuation_scale": -1.0}, r"expected continuation_scale >= 0, got -1.0"),
     ({"continuation_angle": 2.0}, r"expected continuation_angle in \[0, pi/2\], got 2.0"),
     ({"snap_scale": -1.0}, r"expected snap_scale >= 0, got -1.0"),

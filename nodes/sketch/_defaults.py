@@ -7,17 +7,12 @@ width, unless the caller gives a width (``width_rule``, :data:`WIDTH_RULES`):
 * ``"spacing"`` (the default) — the width from the strokes themselves. Every stage's radii
   are multiples of the inkWidth because over-sketched strokes of one curve lie within about
   the paper's matching radius, 1.5 inkWidths, of each other; without a width, that spacing is
-  measured instead. Each stroke is resampled every ``d / 500`` of arc length (``d`` the
-  diagonal of the axis-aligned bounding box of all vertices; coarser when that would exceed
-  50,000 samples), every sample gets the distance to the nearest sample of another stroke
-  (among its 64 nearest samples), and the width is the median of those distances not above
-  ``0.05 d`` (samples beside another stroke: over-sketching and junctions) divided by 1.5,
+  measured instead (:func:`nodes.sketch._spacing.stroke_spacing`: the median distance from
+  the samples beside another stroke to its nearest sample) and divided by 1.5,
   clipped to :data:`~nodes.sketch.model.INK_WIDTH_RANGE` and at least ``d /``
   :data:`MAX_SPAN_WIDTHS` (so the estimate never makes a sketch too large for its width:
-  duplicated strokes measure a spacing of 0). The median is robust to the strokes
-  that merely pass near each other; the ``0.05 d`` bound leaves out the samples of strokes
-  drawn alone. A sketch with no such sample (one stroke) gets the ``"diagonal"`` width.
-  Written by hand: no library estimates a stroke spacing.
+  duplicated strokes measure a spacing of 0). A sketch with no sample beside another
+  stroke (one stroke) gets the ``"diagonal"`` width.
 * ``"diagonal"`` — ``clip(0.01 * d, 0.01, 1.0)`` metres.
 
 The estimate is recorded in ``meta["ink_width_default"]`` and how it was chosen in
@@ -34,10 +29,9 @@ from typing import Any
 
 import numpy as np
 
-from scipy.spatial import cKDTree
-
 from s2s_graph.errors import InputError
 
+from ._spacing import stroke_spacing
 from .model import INK_WIDTH_RANGE, STROKE_FIELDS, VERTEX_FIELDS, Sketch
 
 #: Largest coordinate magnitude accepted, metres: georeferenced sketches (1e7 m) keep sub-micrometre
@@ -57,15 +51,6 @@ _WIDTH_RULE = "clip(0.01 * bounding-box diagonal, 0.01, 1.0) m"
 #: The default-width rules of sources without widths (module docstring).
 WIDTH_RULES = ("spacing", "diagonal")
 _SPACING_RULE = "clip(median spacing of nearby strokes / 1.5, max(0.01, diagonal / 1e4), 1.0) m"
-#: Resampling step of the spacing estimate, as a fraction of the diagonal (2 mm on a 1 m sketch:
-#: well below the centimetre spacings it measures), and the most samples it may make.
-_SPACING_STEP = 1 / 500
-_SPACING_MAX_SAMPLES = 50_000
-#: Nearest samples searched for one of another stroke: 64 covers ±32 steps (0.064 d) of a
-#: sample's own stroke, beyond the 0.05 d bound of a nearby stroke.
-_SPACING_NEIGHBOURS = 64
-#: Samples farther than this fraction of the diagonal from every other stroke are not beside one.
-_SPACING_REACH = 0.05
 #: Over-sketched strokes lie within the paper's matching radius, 1.5 inkWidths, of each other.
 _SPACING_RADII = 1.5
 #: Every optional field (paper name), in the order the writer lists them.
@@ -90,38 +75,10 @@ def _default_width(positions: np.ndarray) -> float:
     return float(np.clip(_WIDTH_FRACTION * diagonal, *INK_WIDTH_RANGE))
 
 
-def _resampled(offsets: np.ndarray, positions: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
-    """Samples every *step* of arc length along each stroke (both ends kept) and their stroke index."""
-    samples, owner = [], []
-    for i in range(len(offsets) - 1):
-        points = positions[offsets[i]:offsets[i + 1]]
-        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
-        at = np.append(np.arange(0.0, arc[-1], step), arc[-1])
-        samples.append(np.stack([np.interp(at, arc, points[:, k]) for k in range(3)], axis=1))
-        owner.append(np.full(len(at), i, dtype=np.int64))
-    return np.concatenate(samples), np.concatenate(owner)
-
-
-def _spacing(offsets: np.ndarray, positions: np.ndarray) -> float | None:
-    """Median distance, metres, from the samples beside another stroke to its nearest sample
-    (module docstring), or None when no sample is beside another stroke."""
-    diagonal = float(np.linalg.norm(positions.max(axis=0) - positions.min(axis=0)))
-    if len(offsets) < 3 or not diagonal > 0:
-        return None
-    length = float(np.sum(np.linalg.norm(np.diff(positions, axis=0), axis=1)))
-    step = max(_SPACING_STEP * diagonal, length / _SPACING_MAX_SAMPLES)
-    samples, owner = _resampled(offsets, positions, step)
-    k = min(_SPACING_NEIGHBOURS, len(samples))
-    distance, index = cKDTree(samples).query(samples, k=k)
-    other = np.where(owner[index] != owner[:, None], distance, np.inf).min(axis=1)
-    beside = other[other <= _SPACING_REACH * diagonal]
-    return float(np.median(beside)) if len(beside) else None
-
-
 def _rule_width(offsets: np.ndarray, positions: np.ndarray, rule: str) -> tuple[float, str, dict[str, float]]:
     """The width of *rule*, its description and what to add to the meta."""
     if rule == "spacing":
-        spacing = _spacing(offsets, positions)
+        spacing = stroke_spacing(offsets, positions)
         if spacing is not None:
             diagonal = float(np.linalg.norm(positions.max(axis=0) - positions.min(axis=0)))
             # a hair above d / MAX_SPAN_WIDTHS, so the span check's product does not round past d

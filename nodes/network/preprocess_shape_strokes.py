@@ -49,6 +49,18 @@ is not published in detail; the choices below are ours (each also stated where i
   matching sequences. Points are uniform in the spline's arc length (not in u), both ends
   included.
 
+* **Effective width** — every radius above (and of the later stages, which read
+  ``PreprocessedStrokes.width``) is a multiple of the inkWidth, which presumes strokes
+  drawn about as precisely as the ink is wide: over-sketched strokes of one curve within
+  the paper's 1.5 · inkWidth matching radius of each other. Strokes drawn less precisely
+  than that (people's VR strokes stray by several ink widths) would never match. With
+  ``spacing_width`` > 0 each Shape stroke's width is raised to at least ``spacing_width``
+  times the measured over-sketch spacing of the sketch's Shape strokes
+  (:func:`nodes.sketch._spacing.stroke_spacing` on their recorded vertices: the median
+  distance from the samples beside another Shape stroke to its nearest sample), once per
+  sketch; a width already wider is kept. Without two Shape strokes beside each other the
+  inkWidth is kept.
+
 Every step is vectorised over all Shape vertices of the sketch except the spline fit and its
 evaluation: FITPACK (``scipy.interpolate.splprep``) fits one curve per call and a
 ``scipy.interpolate.BSpline`` evaluates one curve, so those run once per stroke. Written by hand
@@ -62,6 +74,7 @@ from scipy.interpolate import BSpline, splprep
 
 from nodes.classify.stroke_types import StrokeTypes
 from nodes.sketch._checks import checked_strokes
+from nodes.sketch._spacing import stroke_spacing
 from nodes.sketch.model import SHAPE, Sketch
 from nodes.tolerance import ZERO_LENGTH
 from s2s_graph.artifacts import Ragged
@@ -109,6 +122,7 @@ def preprocess_shape_strokes(
     spacing: float = 0.5,
     min_points: int = 10,
     max_points: int = 1000,
+    spacing_width: float = 0.0,
 ) -> PreprocessedStrokes:
     """Filter, spline-fit and resample every stroke classified Shape.
 
@@ -159,6 +173,10 @@ def preprocess_shape_strokes(
         Bounds of the number of points per stroke (2 <= min_points <= max_points). Our
         choice: 10 (enough for a tangent average on a short stroke) and 1000 (caps the
         pairwise-matching cost; a 10 m stroke at 2 cm ink is sampled every 1 cm).
+    spacing_width : float
+        Each Shape stroke's width is at least this multiple of the measured over-sketch
+        spacing of the Shape strokes (module docstring, "Effective width"), >= 0; 0 keeps
+        the recorded inkWidth (the paper's).
 
     Returns
     -------
@@ -166,7 +184,8 @@ def preprocess_shape_strokes(
         One row per kept piece of a Shape stroke (a stroke without corners is one piece),
         in the sketch's stroke order, pieces in drawing order: points (k_i, 3) metres,
         unit tangents (k_i, 3), arc length (metres) of the fitted curve, knots and control
-        points of its cubic B-spline, inkWidth and canvas id (−1 without canvases). Shape
+        points of its cubic B-spline, width (the inkWidth, or the effective width with
+        ``spacing_width`` > 0) and canvas id (−1 without canvases). Shape
         strokes with fewer than 2 distinct vertices after filtering are listed in ``dropped``.
 
     Raises
@@ -180,6 +199,8 @@ def preprocess_shape_strokes(
     _check_corner_parameters(corner_angle, corner_window, min_piece)
     if not (_real(max_chord) and max_chord > 0):
         raise ValueError(f"expected max_chord > 0, got {max_chord!r}")
+    if not (_real(spacing_width) and spacing_width >= 0):
+        raise ValueError(f"expected spacing_width >= 0, got {spacing_width!r}")
     offsets, positions, width, times = _check_inputs(sketch, types)
     stroke_ids = np.asarray(sketch.stroke_id, dtype=np.int64)
     canvas = None if sketch.canvas_id is None else np.asarray(sketch.canvas_id, dtype=np.int64)
@@ -191,6 +212,7 @@ def preprocess_shape_strokes(
     p = positions[rows]
     t = None if times is None else times[rows]
     owner = np.repeat(np.arange(len(shape)), counts)  # rank (among Shape strokes) of each vertex
+    width = _effective_width(width, shape, counts, p, spacing_width)
 
     keep = _time_filter(t, owner, counts) if t is not None else np.ones(len(p), bool)
     p, owner = p[keep], owner[keep]
@@ -247,6 +269,20 @@ def preprocess_shape_strokes(
         canvas_id=canvas[kept].copy() if canvas is not None else np.full(len(kept), -1, dtype=np.int64),
         dropped=tuple(dropped),
     )
+
+
+def _effective_width(width: np.ndarray, shape: np.ndarray, counts: np.ndarray, p: np.ndarray,
+                     spacing_width: float) -> np.ndarray:
+    """Widths (n,) metres of all strokes, the Shape strokes' raised to at least
+    ``spacing_width`` × the spacing of their vertices *p* (module docstring)."""
+    if spacing_width == 0 or len(shape) < 2:
+        return width
+    spacing = stroke_spacing(np.concatenate([[0], np.cumsum(counts)]), p)
+    if spacing is None:
+        return width
+    width = width.copy()
+    width[shape] = np.maximum(width[shape], spacing_width * spacing)
+    return width
 
 
 def _ragged(rows: list[np.ndarray], width: tuple[int, ...]) -> Ragged:

@@ -348,6 +348,46 @@ def test_a_400_stroke_sketch_with_misclassified_zigzags_keeps_every_shape_stroke
 # --------------------------------------------------------------------------- invalid inputs
 
 
+def _over_sketched(gap: float) -> list[np.ndarray]:
+    """Two strokes of one 1 m edge *gap* metres apart, and a third far from both."""
+    return [line([0, 0, 0], [1, 0, 0], 50), line([0, gap, 0], [1, gap, 0], 50), line([0, 1, 0], [1, 1, 0], 50)]
+
+
+def test_spacing_width_raises_the_width_to_the_measured_spacing():
+    # strokes 0.06 m apart (3 inkWidths): the effective width is 0.5 × 0.06 m for every Shape stroke
+    out = run(_over_sketched(0.06), spacing_width=0.5)
+    np.testing.assert_allclose(out.width, 0.03)
+    # the resampling step follows the effective width: about 0.5 × 0.03 m
+    steps = np.linalg.norm(np.diff(out.points[0], axis=0), axis=1)
+    np.testing.assert_allclose(steps, 0.015, rtol=0.02)
+
+
+def test_spacing_width_keeps_a_wider_ink():
+    out = run(_over_sketched(0.01), spacing_width=0.5)  # 0.5 × 0.01 m < the 0.02 m ink
+    np.testing.assert_allclose(out.width, W)
+
+
+def test_spacing_width_zero_is_the_ink_width():
+    strokes = _over_sketched(0.06)
+    plain, off = run(strokes), run(strokes, spacing_width=0.0)
+    np.testing.assert_array_equal(off.width, W)
+    for a, b in zip(plain.points, off.points):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_spacing_width_measures_only_the_shape_strokes():
+    # a Scribble stroke 0.01 m from the first stroke does not count
+    strokes = [*_over_sketched(0.06), line([0, 0.01, 0], [1, 0.01, 0], 50)]
+    out = run(strokes, predicted=[1, 1, 1, 0], spacing_width=0.5)
+    np.testing.assert_allclose(out.width, 0.03)
+    assert out.stroke_index.tolist() == [0, 1, 2]
+
+
+def test_spacing_width_without_strokes_beside_each_other_keeps_the_ink():
+    out = run([line([0, 0, 0], [1, 0, 0], 50), line([0, 1, 0], [1, 1, 0], 50)], spacing_width=0.5)
+    np.testing.assert_allclose(out.width, W)
+
+
 def _sketch() -> Sketch:
     return make_sketch([line([0, 0, 0], [1, 0, 0], 10), line([0, 1, 0], [1, 1, 0], 10)])
 
@@ -374,6 +414,10 @@ def _sketch() -> Sketch:
         ({"min_piece": -1.0}, "expected min_piece >= 0"),
         ({"max_chord": 0.0}, "expected max_chord > 0"),
         ({"max_chord": float("nan")}, "expected max_chord > 0"),
+        ({"spacing_width": -0.5}, "expected spacing_width >= 0"),
+        ({"spacing_width": float("inf")}, "expected spacing_width >= 0"),
+        ({"spacing_width": None}, "expected spacing_width >= 0"),
+        ({"spacing_width": True}, "expected spacing_width >= 0"),
     ],
 )
 def test_invalid_parameters(kwargs, match):

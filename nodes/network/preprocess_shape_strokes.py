@@ -175,8 +175,9 @@ def preprocess_shape_strokes(
         pairwise-matching cost; a 10 m stroke at 2 cm ink is sampled every 1 cm).
     spacing_width : float
         Each Shape stroke's width is at least this multiple of the measured over-sketch
-        spacing of the Shape strokes (module docstring, "Effective width"), >= 0; 0 keeps
-        the recorded inkWidth (the paper's).
+        spacing of the Shape strokes (module docstring, "Effective width"), >= 0. Default
+        0: the recorded inkWidth, the paper's. 1 / 1.5 matches the importers' width-from-
+        spacing rule for sources without widths (:mod:`nodes.sketch._defaults`).
 
     Returns
     -------

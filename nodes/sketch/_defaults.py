@@ -7,7 +7,7 @@ width, unless the caller gives a width (``width_rule``, :data:`WIDTH_RULES`):
 * ``"spacing"`` (the default) — the width from the strokes themselves. Every stage's radii
   are multiples of the inkWidth because over-sketched strokes of one curve lie within about
   the paper's matching radius, 1.5 inkWidths, of each other; without a width, that spacing is
-  measured instead (:func:`nodes.sketch._spacing.stroke_spacing`: the median distance from
+  measured instead (:func:`nodes.sketch.stroke_spacing.stroke_spacing`: the median distance from
   the samples beside another stroke to its nearest sample) and divided by 1.5,
   clipped to :data:`~nodes.sketch.model.INK_WIDTH_RANGE` and at least ``d /``
   :data:`MAX_SPAN_WIDTHS` (so the estimate never makes a sketch too large for its width:
@@ -31,7 +31,7 @@ import numpy as np
 
 from s2s_graph.errors import InputError
 
-from ._spacing import stroke_spacing
+from .stroke_spacing import stroke_spacing
 from .model import INK_WIDTH_RANGE, STROKE_FIELDS, VERTEX_FIELDS, Sketch
 
 #: Largest coordinate magnitude accepted, metres: georeferenced sketches (1e7 m) keep sub-micrometre

@@ -56,10 +56,13 @@ is not published in detail; the choices below are ours (each also stated where i
   than that (people's VR strokes stray by several ink widths) would never match. With
   ``spacing_width`` > 0 each Shape stroke's width is raised to at least ``spacing_width``
   times the measured over-sketch spacing of the sketch's Shape strokes
-  (:func:`nodes.sketch._spacing.stroke_spacing` on their recorded vertices: the median
-  distance from the samples beside another Shape stroke to its nearest sample), once per
-  sketch; a width already wider is kept. Without two Shape strokes beside each other the
-  inkWidth is kept.
+  (:func:`nodes.sketch.stroke_spacing.stroke_spacing` on their recorded vertices: the median
+  distance from the samples beside another Shape stroke running about parallel to it to its
+  nearest sample), once per sketch; a width already wider is kept. The samples are
+  ``spacing`` median inkWidths apart, the search for the other stroke is exact, "about
+  parallel" is within :data:`_SPACING_ANGLE`, and at least :data:`_SPACING_MIN_SHARE` of the
+  samples must be beside another stroke so: otherwise (curves each drawn once, or no two
+  Shape strokes beside each other) the inkWidth is kept.
 
 Every step is vectorised over all Shape vertices of the sketch except the spline fit and its
 evaluation: FITPACK (``scipy.interpolate.splprep``) fits one curve per call and a
@@ -74,7 +77,7 @@ from scipy.interpolate import BSpline, splprep
 
 from nodes.classify.stroke_types import StrokeTypes
 from nodes.sketch._checks import checked_strokes
-from nodes.sketch._spacing import stroke_spacing
+from nodes.sketch.stroke_spacing import stroke_spacing
 from nodes.sketch.model import SHAPE, Sketch
 from nodes.tolerance import ZERO_LENGTH
 from s2s_graph.artifacts import Ragged
@@ -103,6 +106,12 @@ _END_WEIGHT = 10.0
 #: coordinates: 5e7 points, 2.5 GiB, for one 1e6 m chord at 2 cm ink). Far above what a real
 #: stroke needs (a 10 m stroke at 2 cm ink and max_chord 1: at most 500). Our choice.
 _MAX_DENSE_POINTS = 10_000
+#: The over-sketch spacing of the effective width (module docstring): a sample counts where the
+#: other stroke runs within 30° of parallel (strokes of other edges cross or meet at a junction
+#: at larger angles), and at least 15 % of the samples must so count (a sketch whose curves
+#: are each drawn once had 7 %, over-sketched ones 30–60 %). Our choices.
+_SPACING_ANGLE = np.pi / 6
+_SPACING_MIN_SHARE = 0.15
 #: FITPACK ier codes at or above this are errors (below: a usable spline, perhaps with a warning).
 _FITPACK_ERROR = 10
 
@@ -213,7 +222,7 @@ def preprocess_shape_strokes(
     p = positions[rows]
     t = None if times is None else times[rows]
     owner = np.repeat(np.arange(len(shape)), counts)  # rank (among Shape strokes) of each vertex
-    width = _effective_width(width, shape, counts, p, spacing_width)
+    width = _effective_width(width, shape, counts, p, spacing_width, spacing)
 
     keep = _time_filter(t, owner, counts) if t is not None else np.ones(len(p), bool)
     p, owner = p[keep], owner[keep]
@@ -273,12 +282,13 @@ def preprocess_shape_strokes(
 
 
 def _effective_width(width: np.ndarray, shape: np.ndarray, counts: np.ndarray, p: np.ndarray,
-                     spacing_width: float) -> np.ndarray:
+                     spacing_width: float, step: float) -> np.ndarray:
     """Widths (n,) metres of all strokes, the Shape strokes' raised to at least
     ``spacing_width`` × the spacing of their vertices *p* (module docstring)."""
     if spacing_width == 0 or len(shape) < 2:
         return width
-    spacing = stroke_spacing(np.concatenate([[0], np.cumsum(counts)]), p)
+    spacing = stroke_spacing(np.concatenate([[0], np.cumsum(counts)]), p, step=step * float(np.median(width[shape])),
+                             neighbours=None, max_angle=_SPACING_ANGLE, min_share=_SPACING_MIN_SHARE)
     if spacing is None:
         return width
     width = width.copy()

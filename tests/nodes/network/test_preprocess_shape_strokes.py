@@ -383,6 +383,13 @@ def test_spacing_width_measures_only_the_shape_strokes():
     assert out.stroke_index.tolist() == [0, 1, 2]
 
 
+def test_spacing_width_ignores_strokes_meeting_at_a_junction():
+    # three edges of a square drawn once each, meeting at corners: nothing over-sketched to measure
+    strokes = [line([0, 0, 0], [1, 0, 0], 50), line([1, 0, 0], [1, 1, 0], 50), line([1, 1, 0], [0, 1, 0], 50)]
+    out = run(strokes, spacing_width=2.0)
+    np.testing.assert_allclose(out.width, W)
+
+
 def test_spacing_width_without_strokes_beside_each_other_keeps_the_ink():
     out = run([line([0, 0, 0], [1, 0, 0], 50), line([0, 1, 0], [1, 1, 0], 50)], spacing_width=0.5)
     np.testing.assert_allclose(out.width, W)

@@ -20,8 +20,12 @@ from .matching import (
 )
 from ._splines import checked_splines
 from .curve_network import CurveNetwork
+from .drawing_imprecision import drawing_imprecision
 from .preprocessed_strokes import PreprocessedStrokes
 from .shape_clusters import ShapeClusters
+
+#: The references of the matching tolerance τ (``tolerance``).
+TOLERANCES = ("ink", "imprecision")
 
 #: Sample spacing of the GT edges' KD-tree (only shortlists segments), in median inkWidths.
 _INDEX_SPACING = 0.5
@@ -35,10 +39,23 @@ def evaluate_network(
     *,
     tau_scale: float = 2.0,
     samples: int = 32,
+    tolerance: str = "ink",
 ) -> dict[str, Any]:
     """Shape clustering, junction, edge and deviation scores against the sketch's ground truth.
 
-    **Tolerance.** τ = ``tau_scale`` × the median inkWidth over all the sketch's strokes.
+    **Tolerance.** τ = ``tau_scale`` × a reference length (``tolerance``):
+
+    * ``"ink"`` (default) — the median inkWidth over all the sketch's strokes. Strokes
+      drawn about as precisely as the ink is wide (the paper's premise) end within it of
+      their vertex.
+    * ``"imprecision"`` — the larger of that and the drawing's imprecision measured on the
+      ground truth side (:func:`~nodes.network.drawing_imprecision.drawing_imprecision`:
+      the median distance of the GT Shape strokes to their GT edges). Where people's
+      strokes stray by several ink widths, even a perfect junction among their ends lies
+      farther than two ink widths from the GT vertex; this scores how well the network
+      recovers what the strokes show. It never depends on the method's output, so every
+      method (and the clean variants, whose imprecision is below the inkWidth: the same τ
+      as ``"ink"``) is scored alike.
 
     **Shape clustering.** Over the strokes of ``clusters`` whose GT label is Shape, the
     adjusted Rand index (``sklearn.metrics.adjusted_rand_score``) and the purity (Σ over
@@ -97,16 +114,19 @@ def evaluate_network(
         An assumption: the paper has no quantitative evaluation against ground truth.
     samples : int, default 32
         Points sampled per recovered curve, >= 2.
+    tolerance : {"ink", "imprecision"}, default "ink"
+        Reference length of τ (see **Tolerance**).
 
     Returns
     -------
     dict
-        ``{"tau", "n_gt_vertices", "n_gt_edges", "n_nodes", "n_curves", "n_chains",
+        ``{"tau", "imprecision", "n_gt_vertices", "n_gt_edges", "n_nodes", "n_curves", "n_chains",
         "cluster_ari", "cluster_purity", "piece_ari", "piece_purity", "n_clustered_strokes", "n_pieces", "n_misclassified_in_clusters",
         "n_without_gt_edge", "junction_precision", "junction_recall", "junction_f1",
         "n_matched_junctions", "edge_precision", "edge_recall", "edge_f1", "n_found_edges",
-        "curve_deviation", "curve_deviation_max"}``; fractions in [0, 1], τ in metres,
-        deviations relative to the curve width.
+        "curve_deviation", "curve_deviation_max"}``; fractions in [0, 1], τ and the GT
+        imprecision (0 without a GT Shape stroke on an edge) in metres, deviations relative to
+        the curve width.
 
     Raises
     ------
@@ -123,6 +143,8 @@ def evaluate_network(
         raise ValueError(f"expected tau_scale > 0, got {tau_scale}")
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
         raise ValueError(f"expected an integer samples >= 2, got {samples!r}")
+    if tolerance not in TOLERANCES:
+        raise ValueError(f"expected tolerance one of {TOLERANCES}, got {tolerance!r}")
     samples = int(samples)
     ink = np.asarray(sketch.ink_width, dtype=np.float64)
     if ink.size == 0 or not np.all(np.isfinite(ink) & (ink > 0)):
@@ -132,12 +154,14 @@ def evaluate_network(
         raise ValueError(f"expected positive finite curve widths, got {width[~(np.isfinite(width) & (width > 0))][:3]}")
     c_count, n_nodes = network.n_curves, len(network.node_positions)
     knots, control = checked_splines(network.knots, network.control_points)
-    tau = float(tau_scale * np.median(ink))
+    imprecision = drawing_imprecision(sketch, samples=samples) or 0.0
+    reference = float(np.median(ink)) if tolerance == "ink" else max(float(np.median(ink)), imprecision)
+    tau = float(tau_scale * reference)
     gt_edges = [np.asarray(gt.edges[e], np.float64).reshape(-1, 3) for e in range(gt.n_edges)]
     if any(len(e) == 0 for e in gt_edges):
         raise ValueError(f"expected GT edge polylines with at least one point (sketch {sketch.sketch_id})")
 
-    result: dict[str, Any] = {"tau": tau}
+    result: dict[str, Any] = {"tau": tau, "imprecision": imprecision}
     result.update(_cluster_scores(clusters, strokes, sketch, gt_edges))
 
     # Junctions.

@@ -193,6 +193,33 @@ def test_node_displaced_within_tau_still_matches():
     assert r["edge_f1"] == pytest.approx(1.0)
 
 
+def _wobbly_square_sketch(offset: float) -> Sketch:
+    """One Shape stroke per square edge, each *offset* metres off its edge (out of the plane)."""
+    strokes = [_line(SQUARE[a], SQUARE[b]) + [0, 0, offset] for a, b in SQUARE_EDGES]
+    return _sketch(strokes, [SHAPE] * 4, [[e] for e in range(4)])
+
+
+def test_imprecision_tolerance_follows_the_strokes_distance_to_their_edges():
+    # strokes 0.05 m (5 W) off their edges: τ = 2 × 0.05 instead of 2 W
+    sketch = _wobbly_square_sketch(0.05)
+    clusters = _clusters([100, 101, 102, 103], [0, 1, 2, 3])
+    nodes = SQUARE + [0.04, 0.04, 0.04]  # 0.069 m from the GT vertices: beyond 2 W, within 0.1
+    ink = _evaluate(_square_network(nodes=nodes), clusters, sketch)
+    imprecise = _evaluate(_square_network(nodes=nodes), clusters, sketch, tolerance="imprecision")
+    assert ink["tau"] == pytest.approx(2 * W) and ink["junction_f1"] == 0.0
+    assert imprecise["imprecision"] == pytest.approx(0.05) and imprecise["tau"] == pytest.approx(0.1)
+    assert imprecise["junction_f1"] == pytest.approx(1.0)
+    assert imprecise["edge_f1"] == pytest.approx(1.0)
+
+
+def test_imprecision_tolerance_is_the_ink_one_for_precise_strokes():
+    sketch = _wobbly_square_sketch(0.002)  # below the inkWidth
+    clusters = _clusters([100, 101, 102, 103], [0, 1, 2, 3])
+    ink = _evaluate(_square_network(), clusters, sketch)
+    imprecise = _evaluate(_square_network(), clusters, sketch, tolerance="imprecision")
+    assert imprecise == ink
+
+
 def test_edge_drawn_as_two_curves_through_degree_two_node_is_found():
     nodes = np.vstack([SQUARE, [[0.5, 0.0, 0.0]]])
     curves = np.array([[0, 4], [4, 1], [1, 2], [2, 3], [3, 0]])
@@ -382,6 +409,7 @@ def test_sketch_without_ground_truth_raises():
     ({"tau_scale": float("nan")}, "tau_scale > 0"),
     ({"samples": 1}, "samples >= 2"),
     ({"samples": 2.5}, "samples >= 2"),
+    ({"tolerance": "width"}, "tolerance one of"),
 ])
 def test_invalid_parameters_raise(kwargs, match):
     with pytest.raises(ValueError, match=match):

@@ -62,7 +62,10 @@ is not published in detail; the choices below are ours (each also stated where i
   ``spacing`` median inkWidths apart, the search for the other stroke is exact, "about
   parallel" is within :data:`_SPACING_ANGLE`, and at least :data:`_SPACING_MIN_SHARE` of the
   samples must be beside another stroke so: otherwise (curves each drawn once, or no two
-  Shape strokes beside each other) the inkWidth is kept.
+  Shape strokes beside each other) the inkWidth is kept. So is the width of a sketch whose
+  source records none (``present["inkWidth"]`` False): the importers already derived it from
+  the strokes' own spacing (:mod:`nodes.sketch._defaults`), and raising it again would count
+  the imprecision twice.
 
 Every step is vectorised over all Shape vertices of the sketch except the spline fit and its
 evaluation: FITPACK (``scipy.interpolate.splprep``) fits one curve per call and a
@@ -222,7 +225,8 @@ def preprocess_shape_strokes(
     p = positions[rows]
     t = None if times is None else times[rows]
     owner = np.repeat(np.arange(len(shape)), counts)  # rank (among Shape strokes) of each vertex
-    width = _effective_width(width, shape, counts, p, spacing_width, spacing)
+    if sketch.present.get("inkWidth", True):
+        width = _effective_width(width, shape, counts, p, spacing_width, spacing)
 
     keep = _time_filter(t, owner, counts) if t is not None else np.ones(len(p), bool)
     p, owner = p[keep], owner[keep]

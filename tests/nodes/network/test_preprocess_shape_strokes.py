@@ -383,6 +383,14 @@ def test_spacing_width_measures_only_the_shape_strokes():
     assert out.stroke_index.tolist() == [0, 1, 2]
 
 
+def test_spacing_width_keeps_a_width_the_source_did_not_record():
+    # the importers derived such a width from the strokes' spacing already
+    sketch = make_sketch(_over_sketched(0.06))
+    sketch = dataclasses.replace(sketch, present={**sketch.present, "inkWidth": False})
+    out = preprocess_shape_strokes(sketch, types_for(sketch, None), spacing_width=0.5)
+    np.testing.assert_allclose(out.width, W)
+
+
 def test_spacing_width_ignores_strokes_meeting_at_a_junction():
     # three edges of a square drawn once each, meeting at corners: nothing over-sketched to measure
     strokes = [line([0, 0, 0], [1, 0, 0], 50), line([1, 0, 0], [1, 1, 0], 50), line([1, 1, 0], [0, 1, 0], 50)]

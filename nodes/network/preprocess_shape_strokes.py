@@ -112,7 +112,7 @@ _MAX_DENSE_POINTS = 10_000
 #: The over-sketch spacing of the effective width (module docstring): a sample counts where the
 #: other stroke runs within 30° of parallel (strokes of other edges cross or meet at a junction
 #: at larger angles), and at least 15 % of the samples must so count (a sketch whose curves
-#: are each drawn once had 7 %, over-sketched ones 30–60 %). Our choices.
+#: are each drawn once has a few percent so, an over-sketched one a third or more). Our choices.
 _SPACING_ANGLE = np.pi / 6
 _SPACING_MIN_SHARE = 0.15
 #: FITPACK ier codes at or above this are errors (below: a usable spline, perhaps with a warning).
@@ -134,7 +134,7 @@ def preprocess_shape_strokes(
     spacing: float = 0.5,
     min_points: int = 10,
     max_points: int = 1000,
-    spacing_width: float = 0.0,
+    spacing_width: float = 2.0,
 ) -> PreprocessedStrokes:
     """Filter, spline-fit and resample every stroke classified Shape.
 
@@ -187,9 +187,14 @@ def preprocess_shape_strokes(
         pairwise-matching cost; a 10 m stroke at 2 cm ink is sampled every 1 cm).
     spacing_width : float
         Each Shape stroke's width is at least this multiple of the measured over-sketch
-        spacing of the Shape strokes (module docstring, "Effective width"), >= 0. Default
-        0: the recorded inkWidth, the paper's. 1 / 1.5 matches the importers' width-from-
-        spacing rule for sources without widths (:mod:`nodes.sketch._defaults`).
+        spacing of the Shape strokes (module docstring, "Effective width"), >= 0 (0: the
+        recorded inkWidth, the paper's). Our choice: 2.0 — the spacing is a median, and
+        strokes of one curve drawn as imprecisely as people's stray from each other by
+        several times it in places, so the matching radius (1.5 widths, 3 spacings)
+        reaches most of them; strokes drawn as precisely as the paper presumes (spacing
+        under half the inkWidth) keep their inkWidth. Measured with both noise models of
+        the simulator and on the CASSIE tuning sketches (whose widths the importer
+        derives from the spacing, so they are kept).
 
     Returns
     -------

@@ -24,7 +24,9 @@ class PreprocessedStrokes:
     piece : (m,) int64
         Index of the piece in its stroke (0, 1, … in drawing order).
     width : (m,) float64, metres
-        inkWidth of each piece's stroke.
+        Working width of each piece's stroke, of which every radius of the later stages is a
+        multiple: its inkWidth, or the effective width (at least a multiple of the measured
+        over-sketch spacing; :mod:`nodes.network.preprocess_shape_strokes`).
     length : (m,) float64, metres
         Arc length of each fitted curve.
     points : Ragged of (k_i, 3) float64, metres

@@ -369,10 +369,16 @@ def test_spacing_width_keeps_a_wider_ink():
 
 def test_spacing_width_zero_is_the_ink_width():
     strokes = _over_sketched(0.06)
-    plain, off = run(strokes), run(strokes, spacing_width=0.0)
+    off = run(strokes, spacing_width=0.0)
     np.testing.assert_array_equal(off.width, W)
-    for a, b in zip(plain.points, off.points):
-        np.testing.assert_array_equal(a, b)
+    steps = np.linalg.norm(np.diff(off.points[0], axis=0), axis=1)
+    np.testing.assert_allclose(steps, 0.5 * W, rtol=0.02)
+
+
+def test_the_default_spacing_width_is_two_spacings():
+    np.testing.assert_allclose(run(_over_sketched(0.06)).width, 2 * 0.06)
+    # strokes closer than half the ink keep the inkWidth
+    np.testing.assert_array_equal(run(_over_sketched(0.008)).width, W)
 
 
 def test_spacing_width_measures_only_the_shape_strokes():

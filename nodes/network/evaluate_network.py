@@ -94,7 +94,11 @@ def evaluate_network(
     **Curve deviation.** For every recovered curve, the mean distance from its
     ``samples`` points (uniform in arc length) to the nearest GT edge polyline (exact,
     any edge), divided by the curve's width; ``curve_deviation`` is the mean and
-    ``curve_deviation_max`` the largest over curves.
+    ``curve_deviation_max`` the largest over curves. The curve's width is the working width
+    its strokes carried (the inkWidth, or the larger effective width of imprecise strokes,
+    see :mod:`~nodes.network.preprocess_shape_strokes`), so ``curve_deviation_ink``, the same
+    mean divided by the sketch's median inkWidth instead, compares networks made with
+    different working widths.
 
     Without curves (or nodes, or GT vertices/edges) the fractions and deviations whose
     denominator is empty are 0.
@@ -124,7 +128,7 @@ def evaluate_network(
         "cluster_ari", "cluster_purity", "piece_ari", "piece_purity", "n_clustered_strokes", "n_pieces", "n_misclassified_in_clusters",
         "n_without_gt_edge", "junction_precision", "junction_recall", "junction_f1",
         "n_matched_junctions", "edge_precision", "edge_recall", "edge_f1", "n_found_edges",
-        "curve_deviation", "curve_deviation_max"}``; fractions in [0, 1], τ and the GT
+        "curve_deviation", "curve_deviation_max", "curve_deviation_ink"}``; fractions in [0, 1], τ and the GT
         imprecision (0 without a GT Shape stroke on an edge) in metres, deviations relative to
         the curve width.
 
@@ -204,10 +208,12 @@ def evaluate_network(
     # Curve deviation.
     if c_count and gt_edges:
         index = PolylineIndex(gt_edges, _INDEX_SPACING * float(np.median(ink)))
-        relative = np.array([index.nearest(points[c]).mean() / width[c] for c in range(c_count)])
-        result.update({"curve_deviation": float(relative.mean()), "curve_deviation_max": float(relative.max())})
+        distance = np.array([index.nearest(points[c]).mean() for c in range(c_count)])
+        relative = distance / width
+        result.update({"curve_deviation": float(relative.mean()), "curve_deviation_max": float(relative.max()),
+                       "curve_deviation_ink": float(distance.mean() / np.median(ink))})
     else:
-        result.update({"curve_deviation": 0.0, "curve_deviation_max": 0.0})
+        result.update({"curve_deviation": 0.0, "curve_deviation_max": 0.0, "curve_deviation_ink": 0.0})
     return {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in result.items()}
 
 

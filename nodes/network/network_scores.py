@@ -9,7 +9,8 @@ import numpy as np
 #: The scores averaged over sketches (see :func:`~nodes.network.evaluate_network.evaluate_network`).
 MEAN_KEYS: tuple[str, ...] = ("cluster_ari", "cluster_purity", "piece_ari", "piece_purity", "junction_precision",
                               "junction_recall", "junction_f1",
-                              "edge_precision", "edge_recall", "edge_f1", "curve_deviation")
+                              "edge_precision", "edge_recall", "edge_f1", "curve_deviation",
+                              "curve_deviation_ink")
 
 
 def network_scores(evaluations: Mapping[str, Mapping[str, Any]]) -> dict[str, Any]:
@@ -24,7 +25,8 @@ def network_scores(evaluations: Mapping[str, Mapping[str, Any]]) -> dict[str, An
     -------
     dict
         ``{<score>: mean over sketches, …, "sketches": [{"id", <scores>…}…], "n_sketches"}``;
-        fractions in [0, 1], ``curve_deviation`` in inkWidths.
+        fractions in [0, 1], ``curve_deviation`` in curve widths (inkWidths unless the strokes
+        carried a larger working width), ``curve_deviation_ink`` in median inkWidths.
     """
     if not evaluations:
         raise ValueError("expected at least one sketch evaluation, got none")

@@ -254,6 +254,14 @@ def test_curve_offset_by_fraction_of_width():
     assert r["edge_f1"] == pytest.approx(1.0)  # 0.3 W < τ
 
 
+def test_curve_deviation_in_ink_widths_does_not_follow_the_curve_width():
+    nodes = SQUARE + [0, 0, 0.005]  # every curve 0.005 m (half an inkWidth) off its edge
+    narrow = _evaluate(_network(nodes, SQUARE_EDGES), _good_clusters(), _square_sketch())
+    wide = _evaluate(_network(nodes, SQUARE_EDGES, width=4 * W), _good_clusters(), _square_sketch())
+    assert narrow["curve_deviation"] == pytest.approx(0.5) and wide["curve_deviation"] == pytest.approx(0.125)
+    assert narrow["curve_deviation_ink"] == pytest.approx(0.5) and wide["curve_deviation_ink"] == pytest.approx(0.5)
+
+
 def test_curve_offset_beyond_tau_is_not_found():
     r = _evaluate(_square_network(nodes=SQUARE + [0, 0, 3 * W]), _good_clusters(), _square_sketch())
     assert r["curve_deviation"] == pytest.approx(3.0, rel=1e-6)

@@ -23,7 +23,7 @@ def test_every_sketch_gets_a_scored_curve_network(built):
     for k in MEAN_KEYS:
         values = [r[k] for r in scores["sketches"]]
         assert all(np.isfinite(values)) and min(values) >= 0, k
-        if k != "curve_deviation":
+        if not k.startswith("curve_deviation"):  # in widths, not fractions
             assert max(values) <= 1, k
     sketch = artifact(store, record, "P02_03", "sketch")
     row = next(r for r in scores["sketches"] if r["id"] == "P02_03")

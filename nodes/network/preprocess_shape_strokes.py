@@ -49,6 +49,24 @@ is not published in detail; the choices below are ours (each also stated where i
   matching sequences. Points are uniform in the spline's arc length (not in u), both ends
   included.
 
+* **Effective width** — every radius above (and of the later stages, which read
+  ``PreprocessedStrokes.width``) is a multiple of the inkWidth, which presumes strokes
+  drawn about as precisely as the ink is wide: over-sketched strokes of one curve within
+  the paper's 1.5 · inkWidth matching radius of each other. Strokes drawn less precisely
+  than that (people's VR strokes stray by several ink widths) would never match. With
+  ``spacing_width`` > 0 each Shape stroke's width is raised to at least ``spacing_width``
+  times the measured over-sketch spacing of the sketch's Shape strokes
+  (:func:`nodes.sketch.stroke_spacing.stroke_spacing` on their recorded vertices: the median
+  distance from the samples beside another Shape stroke running about parallel to it to its
+  nearest sample), once per sketch; a width already wider is kept. The samples are
+  ``spacing`` median inkWidths apart, the search for the other stroke is exact, "about
+  parallel" is within :data:`_SPACING_ANGLE`, and at least :data:`_SPACING_MIN_SHARE` of the
+  samples must be beside another stroke so: otherwise (curves each drawn once, or no two
+  Shape strokes beside each other) the inkWidth is kept. So is the width of a sketch whose
+  source records none (``present["inkWidth"]`` False): the importers already derived it from
+  the strokes' own spacing (:mod:`nodes.sketch._defaults`), and raising it again would count
+  the imprecision twice.
+
 Every step is vectorised over all Shape vertices of the sketch except the spline fit and its
 evaluation: FITPACK (``scipy.interpolate.splprep``) fits one curve per call and a
 ``scipy.interpolate.BSpline`` evaluates one curve, so those run once per stroke. Written by hand
@@ -62,6 +80,7 @@ from scipy.interpolate import BSpline, splprep
 
 from nodes.classify.stroke_types import StrokeTypes
 from nodes.sketch._checks import checked_strokes
+from nodes.sketch.stroke_spacing import stroke_spacing
 from nodes.sketch.model import SHAPE, Sketch
 from nodes.tolerance import ZERO_LENGTH
 from s2s_graph.artifacts import Ragged
@@ -90,6 +109,12 @@ _END_WEIGHT = 10.0
 #: coordinates: 5e7 points, 2.5 GiB, for one 1e6 m chord at 2 cm ink). Far above what a real
 #: stroke needs (a 10 m stroke at 2 cm ink and max_chord 1: at most 500). Our choice.
 _MAX_DENSE_POINTS = 10_000
+#: The over-sketch spacing of the effective width (module docstring): a sample counts where the
+#: other stroke runs within 30° of parallel (strokes of other edges cross or meet at a junction
+#: at larger angles), and at least 15 % of the samples must so count (a sketch whose curves
+#: are each drawn once has a few percent so, an over-sketched one a third or more). Our choices.
+_SPACING_ANGLE = np.pi / 6
+_SPACING_MIN_SHARE = 0.15
 #: FITPACK ier codes at or above this are errors (below: a usable spline, perhaps with a warning).
 _FITPACK_ERROR = 10
 
@@ -109,6 +134,7 @@ def preprocess_shape_strokes(
     spacing: float = 0.5,
     min_points: int = 10,
     max_points: int = 1000,
+    spacing_width: float = 2.0,
 ) -> PreprocessedStrokes:
     """Filter, spline-fit and resample every stroke classified Shape.
 
@@ -159,6 +185,16 @@ def preprocess_shape_strokes(
         Bounds of the number of points per stroke (2 <= min_points <= max_points). Our
         choice: 10 (enough for a tangent average on a short stroke) and 1000 (caps the
         pairwise-matching cost; a 10 m stroke at 2 cm ink is sampled every 1 cm).
+    spacing_width : float
+        Each Shape stroke's width is at least this multiple of the measured over-sketch
+        spacing of the Shape strokes (module docstring, "Effective width"), >= 0 (0: the
+        recorded inkWidth, the paper's). Our choice: 2.0 — the spacing is a median, and
+        strokes of one curve drawn as imprecisely as people's stray from each other by
+        several times it in places, so the matching radius (1.5 widths, 3 spacings)
+        reaches most of them; strokes drawn as precisely as the paper presumes (spacing
+        under half the inkWidth) keep their inkWidth. Measured with both noise models of
+        the simulator and on the CASSIE tuning sketches (whose widths the importer
+        derives from the spacing, so they are kept).
 
     Returns
     -------
@@ -166,7 +202,8 @@ def preprocess_shape_strokes(
         One row per kept piece of a Shape stroke (a stroke without corners is one piece),
         in the sketch's stroke order, pieces in drawing order: points (k_i, 3) metres,
         unit tangents (k_i, 3), arc length (metres) of the fitted curve, knots and control
-        points of its cubic B-spline, inkWidth and canvas id (−1 without canvases). Shape
+        points of its cubic B-spline, width (the inkWidth, or the effective width with
+        ``spacing_width`` > 0) and canvas id (−1 without canvases). Shape
         strokes with fewer than 2 distinct vertices after filtering are listed in ``dropped``.
 
     Raises
@@ -180,6 +217,8 @@ def preprocess_shape_strokes(
     _check_corner_parameters(corner_angle, corner_window, min_piece)
     if not (_real(max_chord) and max_chord > 0):
         raise ValueError(f"expected max_chord > 0, got {max_chord!r}")
+    if not (_real(spacing_width) and spacing_width >= 0):
+        raise ValueError(f"expected spacing_width >= 0, got {spacing_width!r}")
     offsets, positions, width, times = _check_inputs(sketch, types)
     stroke_ids = np.asarray(sketch.stroke_id, dtype=np.int64)
     canvas = None if sketch.canvas_id is None else np.asarray(sketch.canvas_id, dtype=np.int64)
@@ -191,6 +230,8 @@ def preprocess_shape_strokes(
     p = positions[rows]
     t = None if times is None else times[rows]
     owner = np.repeat(np.arange(len(shape)), counts)  # rank (among Shape strokes) of each vertex
+    if sketch.present.get("inkWidth", True):
+        width = _effective_width(width, shape, counts, p, spacing_width, spacing)
 
     keep = _time_filter(t, owner, counts) if t is not None else np.ones(len(p), bool)
     p, owner = p[keep], owner[keep]
@@ -247,6 +288,21 @@ def preprocess_shape_strokes(
         canvas_id=canvas[kept].copy() if canvas is not None else np.full(len(kept), -1, dtype=np.int64),
         dropped=tuple(dropped),
     )
+
+
+def _effective_width(width: np.ndarray, shape: np.ndarray, counts: np.ndarray, p: np.ndarray,
+                     spacing_width: float, step: float) -> np.ndarray:
+    """Widths (n,) metres of all strokes, the Shape strokes' raised to at least
+    ``spacing_width`` × the spacing of their vertices *p* (module docstring)."""
+    if spacing_width == 0 or len(shape) < 2:
+        return width
+    spacing = stroke_spacing(np.concatenate([[0], np.cumsum(counts)]), p, step=step * float(np.median(width[shape])),
+                             neighbours=None, max_angle=_SPACING_ANGLE, min_share=_SPACING_MIN_SHARE)
+    if spacing is None:
+        return width
+    width = width.copy()
+    width[shape] = np.maximum(width[shape], spacing_width * spacing)
+    return width
 
 
 def _ragged(rows: list[np.ndarray], width: tuple[int, ...]) -> Ragged:

@@ -134,7 +134,7 @@ def preprocess_shape_strokes(
     spacing: float = 0.5,
     min_points: int = 10,
     max_points: int = 1000,
-    spacing_width: float = 2.0,
+    spacing_width: float = 0.0,
 ) -> PreprocessedStrokes:
     """Filter, spline-fit and resample every stroke classified Shape.
 
@@ -187,14 +187,15 @@ def preprocess_shape_strokes(
         pairwise-matching cost; a 10 m stroke at 2 cm ink is sampled every 1 cm).
     spacing_width : float
         Each Shape stroke's width is at least this multiple of the measured over-sketch
-        spacing of the Shape strokes (module docstring, "Effective width"), >= 0 (0: the
-        recorded inkWidth, the paper's). Our choice: 2.0 — the spacing is a median, and
-        strokes of one curve drawn as imprecisely as people's stray from each other by
-        several times it in places, so the matching radius (1.5 widths, 3 spacings)
-        reaches most of them; strokes drawn as precisely as the paper presumes (spacing
-        under half the inkWidth) keep their inkWidth. Measured with both noise models of
-        the simulator and on the CASSIE tuning sketches (whose widths the importer
-        derives from the spacing, so they are kept).
+        spacing of the Shape strokes (module docstring, "Effective width"), >= 0. Default
+        0: the recorded inkWidth, the paper's. 2.0 suits strokes drawn as imprecisely as
+        people's (the spacing is a median, and strokes of one curve stray from each other by
+        several times it in places, so the 1.5-width matching radius then reaches most of
+        them): it groups their over-sketched strokes better, but the consolidated curves and
+        junctions do not yet come closer to the intended ones, so it is not the default.
+        Strokes drawn as precisely as the paper presumes (spacing under half the inkWidth),
+        sketches whose curves are drawn once, and widths the source did not record keep
+        their width.
 
     Returns
     -------

@@ -375,10 +375,11 @@ def test_spacing_width_zero_is_the_ink_width():
     np.testing.assert_allclose(steps, 0.5 * W, rtol=0.02)
 
 
-def test_the_default_spacing_width_is_two_spacings():
-    np.testing.assert_allclose(run(_over_sketched(0.06)).width, 2 * 0.06)
+def test_the_default_is_the_ink_width_and_two_spacings_widen_imprecise_strokes():
+    np.testing.assert_array_equal(run(_over_sketched(0.06)).width, W)  # the paper's inkWidth
+    np.testing.assert_allclose(run(_over_sketched(0.06), spacing_width=2.0).width, 2 * 0.06)
     # strokes closer than half the ink keep the inkWidth
-    np.testing.assert_array_equal(run(_over_sketched(0.008)).width, W)
+    np.testing.assert_array_equal(run(_over_sketched(0.008), spacing_width=2.0).width, W)
 
 
 def test_spacing_width_measures_only_the_shape_strokes():

@@ -1,12 +1,13 @@
 """One reconstruction scored against CASSIE's structure: its sketch graph's nodes and segments, and its patches."""
 from __future__ import annotations
 
+import itertools
 import json
 from typing import Any
 
 import numpy as np
 from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import maximum_bipartite_matching
+from scipy.sparse.csgraph import connected_components, maximum_bipartite_matching
 from scipy.spatial.distance import cdist
 
 from nodes.network.curve_network import CurveNetwork
@@ -19,6 +20,8 @@ PATCH_SYSTEM = 2
 GRAPH_KEYS = ("n_graph_nodes", "n_nodes", "n_matched_nodes", "node_precision", "node_recall", "node_f1",
               "n_graph_segments", "n_chains", "n_found_segments", "segment_precision", "segment_recall", "segment_f1")
 PATCH_KEYS = ("n_graph_patches", "n_patches", "n_matched_patches", "patch_precision", "patch_recall", "patch_f1")
+#: Readings of "a chain of curves through nodes matching no graph node" (see ``chain_nodes``).
+CHAIN_NODES = ("degree2", "unmatched")
 
 
 def evaluate_cassie_structure(
@@ -30,6 +33,7 @@ def evaluate_cassie_structure(
     radius: float = 0.02,
     min_jaccard: float = 0.5,
     final_patches_only: bool = False,
+    chain_nodes: str = "degree2",
 ) -> dict[str, Any]:
     """Node, segment and patch precision, recall and F1 of one reconstruction against CASSIE's.
 
@@ -39,13 +43,24 @@ def evaluate_cassie_structure(
     *radius* excluded (the most pairs, then the least total distance). Precision = matched
     / our nodes, recall = matched / graph nodes.
 
-    **Segments.** Our curves are grouped into *chains*: maximal paths of curves through
-    nodes of degree 2 that match no graph node (a chain stops at a matched node, a free
-    end and a junction of three or more curves). A chain can stand for a graph segment
-    when its two end nodes are the nodes matched to the segment's two end nodes; chains
-    and segments are paired one-to-one (maximum bipartite matching), so a chain counts for
-    at most one of several parallel segments. Precision = paired chains / chains, recall =
-    found segments / segments.
+    **Segments.** A graph segment is found when one of our curves, or a chain of our
+    curves through nodes that match no graph node, joins the nodes matched to its two end
+    nodes; *chain_nodes* says which chains:
+
+    * ``"degree2"``: our curves are grouped into *chains*, maximal paths of curves through
+      nodes of degree 2 that match no graph node (a chain stops at a matched node, a free
+      end and a junction of three or more curves). A chain stands for a graph segment when
+      its two end nodes are the nodes matched to the segment's two end nodes.
+    * ``"unmatched"``: a chain may pass any node that matches no graph node, whatever its
+      degree: two matched nodes are *linked* by each curve joining them and, once, by every
+      region of unmatched nodes (connected through curves between unmatched nodes) that
+      both reach by a curve; such a region holds a simple path of curves between them.
+      The units on our side are the links and the regions that link no two matched nodes
+      (free-end branches, pieces away from every matched node).
+
+    Units and segments are paired one-to-one (maximum bipartite matching), so a unit counts
+    for at most one of several parallel segments. Precision = paired units / units (chains
+    or links and unlinked regions, ``n_chains``), recall = found segments / segments.
 
     **Patches** (only when *raw_data* is a Patch-system file, ``sketchSystem`` 2). Each
     of our patches is the set of source stroke ids of its boundary curves (outer boundary
@@ -79,12 +94,14 @@ def evaluate_cassie_structure(
     final_patches_only : bool, default False
         Score against the patches of the final sketch's strokes only (needs *graph*); by
         default every created patch counts.
+    chain_nodes : {"degree2", "unmatched"}, default "degree2"
+        Which unmatched nodes a chain of curves may pass: those of degree 2 only, or any.
 
     Returns
     -------
     dict
         ``n_graph_nodes``, ``n_nodes``, ``n_matched_nodes``, ``node_precision``,
-        ``node_recall``, ``node_f1``; ``n_graph_segments``, ``n_chains``,
+        ``node_recall``, ``node_f1``; ``n_graph_segments``, ``n_chains`` (our units),
         ``n_found_segments``, ``segment_precision``, ``segment_recall``, ``segment_f1`` (None
         without a graph);
         ``patch_system`` (bool) and, for a Patch-system sketch, ``n_graph_patches``,
@@ -102,6 +119,8 @@ def evaluate_cassie_structure(
         raise ValueError(f"expected radius > 0 metres, got {radius}")
     if not (np.isfinite(min_jaccard) and 0 < min_jaccard <= 1):
         raise ValueError(f"expected min_jaccard in (0, 1], got {min_jaccard}")
+    if chain_nodes not in CHAIN_NODES:
+        raise ValueError(f"expected chain_nodes in {CHAIN_NODES}, got {chain_nodes!r}")
     system, cassie_patches = _read_patches(raw_data)
     if final_patches_only and system == PATCH_SYSTEM:
         if graph is None:
@@ -116,7 +135,7 @@ def evaluate_cassie_structure(
         our_positions = np.asarray(network.node_positions, np.float64).reshape(-1, 3)
         used = np.flatnonzero(np.bincount(curve_nodes.ravel(), minlength=len(our_positions)) > 0)
         node_of_graph_node = _match_nodes(graph_positions, our_positions, used, radius, result)
-        _score_segments(graph_segments, node_of_graph_node, curve_nodes, len(our_positions), result)
+        _score_segments(graph_segments, node_of_graph_node, curve_nodes, len(our_positions), chain_nodes, result)
     result["patch_system"] = system == PATCH_SYSTEM
     result.update(dict.fromkeys(PATCH_KEYS))
     if system == PATCH_SYSTEM:
@@ -180,11 +199,14 @@ def _match_nodes(graph_positions: np.ndarray, our_positions: np.ndarray, used: n
 
 
 def _score_segments(graph_segments: np.ndarray, node_of_graph_node: dict[int, int], curve_nodes: np.ndarray,
-                    n_nodes: int, result: dict[str, Any]) -> None:
-    """Pair our chains with the graph segments; fills the segment scores into *result*."""
+                    n_nodes: int, chain_nodes: str, result: dict[str, Any]) -> None:
+    """Pair our chains (or links) with the graph segments; fills the segment scores into *result*."""
     matched = np.zeros(n_nodes, bool)
     matched[list(node_of_graph_node.values())] = True
-    ends = [(start, end) for start, end, _ in chains(curve_nodes, n_nodes, matched)]
+    if chain_nodes == "degree2":
+        ends = [(start, end) for start, end, _ in chains(curve_nodes, n_nodes, matched)]
+    else:
+        ends = _links(curve_nodes, n_nodes, matched)
     by_ends: dict[tuple[int, int], list[int]] = {}
     for k, (a, b) in enumerate(ends):
         by_ends.setdefault((min(a, b), max(a, b)), []).append(k)
@@ -202,6 +224,33 @@ def _score_segments(graph_segments: np.ndarray, node_of_graph_node: dict[int, in
     precision, recall = _fractions(found, len(ends), len(graph_segments))
     result.update({"n_graph_segments": len(graph_segments), "n_chains": len(ends), "n_found_segments": found,
                    "segment_precision": precision, "segment_recall": recall, "segment_f1": f1(precision, recall)})
+
+
+def _links(curve_nodes: np.ndarray, n_nodes: int, matched: np.ndarray) -> list[tuple[int, int]]:
+    """End nodes of each link between matched nodes, and (-1, -1) for each region that links none.
+
+    A curve between two matched nodes is a link of its own; a region (connected component
+    of the unmatched nodes through the curves between them) links, once, each pair of the
+    matched nodes its curves reach.
+    """
+    inner = ~matched[curve_nodes[:, 0]] & ~matched[curve_nodes[:, 1]]
+    adjacency = csr_matrix((np.ones(int(inner.sum())), (curve_nodes[inner, 0], curve_nodes[inner, 1])),
+                           shape=(n_nodes, n_nodes))
+    _, region = connected_components(adjacency, directed=False)
+    reached: dict[int, set[int]] = {}
+    links: list[tuple[int, int]] = []
+    for a, b in curve_nodes.tolist():
+        if matched[a] and matched[b]:
+            links.append((a, b))
+        elif matched[a] or matched[b]:
+            inside, outside = (b, a) if matched[a] else (a, b)
+            reached.setdefault(int(region[inside]), set()).add(outside)
+        else:
+            reached.setdefault(int(region[a]), set())
+    for r in sorted(reached):
+        pairs = list(itertools.combinations(sorted(reached[r]), 2))
+        links.extend(pairs or [(-1, -1)])
+    return links
 
 
 def _our_patch_strokes(network: CurveNetwork, patches: Patches) -> list[frozenset[int]]:

@@ -62,11 +62,12 @@ def test_a_perfect_square_scores_one():
     assert r["patch_system"] is False and r["patch_f1"] is None and r["n_graph_patches"] is None
 
 
-def test_chains_pass_unmatched_degree_two_nodes_and_dangling_curves_count_against_precision():
+@pytest.mark.parametrize("chain_nodes", ["degree2", "unmatched"])
+def test_chains_pass_unmatched_degree_two_nodes_and_dangling_curves_count_against_precision(chain_nodes):
     # corners 0..3, an extra node 4 halfway along the bottom side, a curve from corner 2 to a free end 5
     nodes = [*CORNERS, [0.5, 0, 0], [2, 2, 0]]
     net = _network(nodes, [[0, 4], [4, 1], [1, 2], [2, 3], [3, 0], [2, 5]])
-    r = evaluate_cassie_structure(net, NO_PATCHES, _graph(), None)
+    r = evaluate_cassie_structure(net, NO_PATCHES, _graph(), None, chain_nodes=chain_nodes)
     assert (r["n_nodes"], r["n_matched_nodes"]) == (6, 4)
     assert r["node_precision"] == pytest.approx(4 / 6) and r["node_recall"] == 1.0
     assert (r["n_chains"], r["n_found_segments"]) == (5, 4)  # 0-4-1 is one chain; 2-5 joins no graph node
@@ -100,6 +101,46 @@ def test_an_unmatched_junction_of_three_curves_ends_the_chains():
     net = _network([[0, 0, 0], [1, 0, 0], [0.5, 0, 0], [0.5, 1, 0]], [[0, 2], [2, 1], [2, 3]])
     r = evaluate_cassie_structure(net, NO_PATCHES, _graph(graph), None)
     assert (r["n_chains"], r["n_found_segments"]) == (3, 0)
+
+
+LINE = {"nodes": [{"id": 0, "position": [0, 0, 0]}, {"id": 1, "position": [1, 0, 0]}], "segments": [{"nodes": [0, 1]}]}
+
+
+def test_a_chain_through_an_unmatched_junction_finds_the_segment_only_when_any_unmatched_node_may_be_passed():
+    # 0 - X - 1 with a branch X - 3 to a free end: X (node 2) has degree 3 and matches no graph node
+    net = _network([[0, 0, 0], [1, 0, 0], [0.5, 0, 0], [0.5, 1, 0]], [[0, 2], [2, 1], [2, 3]])
+    r = evaluate_cassie_structure(net, NO_PATCHES, _graph(LINE), None, chain_nodes="unmatched")
+    assert (r["n_chains"], r["n_found_segments"]) == (1, 1)  # the region {X, 3} links 0 and 1 once
+    assert r["segment_precision"] == r["segment_recall"] == r["segment_f1"] == 1.0
+    assert evaluate_cassie_structure(net, NO_PATCHES, _graph(LINE), None)["n_found_segments"] == 0
+
+
+def test_an_unmatched_junction_links_every_pair_of_the_matched_nodes_it_reaches():
+    # a star: unmatched centre 3 joined to matched 0, 1, 2; the graph has segments 0-1 and 1-2 only
+    graph = {"nodes": [{"id": k, "position": p} for k, p in enumerate([[0, 0, 0], [1, 0, 0], [0, 1, 0]])],
+             "segments": [{"nodes": [0, 1]}, {"nodes": [1, 2]}]}
+    net = _network([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0.3, 0.3, 0]], [[0, 3], [1, 3], [2, 3]])
+    r = evaluate_cassie_structure(net, NO_PATCHES, _graph(graph), None, chain_nodes="unmatched")
+    assert (r["n_chains"], r["n_found_segments"]) == (3, 2)  # links 0-1, 0-2, 1-2
+    assert r["segment_precision"] == pytest.approx(2 / 3) and r["segment_recall"] == 1.0
+    d2 = evaluate_cassie_structure(net, NO_PATCHES, _graph(graph), None, chain_nodes="degree2")
+    assert (d2["n_chains"], d2["n_found_segments"]) == (3, 0)
+
+
+def test_parallel_curves_are_links_of_their_own_and_a_region_links_its_pair_once():
+    # curves 0-1 twice, and the path 0 - 2 - 3 - 1 twice over (2 and 3 unmatched, joined by two curves)
+    graph = {**LINE, "segments": [{"nodes": [0, 1]}] * 4}
+    nodes = [[0, 0, 0], [1, 0, 0], [0.3, 1, 0], [0.6, 1, 0]]
+    net = _network(nodes, [[0, 1], [1, 0], [0, 2], [2, 3], [3, 2], [3, 1]])
+    r = evaluate_cassie_structure(net, NO_PATCHES, _graph(graph), None, chain_nodes="unmatched")
+    assert (r["n_chains"], r["n_found_segments"]) == (3, 3) and r["segment_recall"] == 0.75
+
+
+def test_regions_that_link_no_two_matched_nodes_count_against_precision():
+    # the segment 0-1 by one curve; a branch from 1 to a free end 2; a lone curve 3-4 far from the graph
+    net = _network([[0, 0, 0], [1, 0, 0], [1, 1, 0], [5, 5, 0], [6, 5, 0]], [[0, 1], [1, 2], [3, 4]])
+    r = evaluate_cassie_structure(net, NO_PATCHES, _graph(LINE), None, chain_nodes="unmatched")
+    assert (r["n_chains"], r["n_found_segments"]) == (3, 1) and r["segment_precision"] == pytest.approx(1 / 3)
 
 
 def test_graph_nodes_that_end_no_segment_are_left_out():
@@ -158,9 +199,10 @@ def test_without_a_graph_only_the_patches_are_scored():
     assert evaluate_cassie_structure(net, NO_PATCHES, None, None)["patch_f1"] is None
 
 
-def test_an_empty_network_scores_zero():
+@pytest.mark.parametrize("chain_nodes", ["degree2", "unmatched"])
+def test_an_empty_network_scores_zero(chain_nodes):
     empty = _network(np.zeros((0, 3)), np.zeros((0, 2)))
-    r = evaluate_cassie_structure(empty, NO_PATCHES, _graph(), None)
+    r = evaluate_cassie_structure(empty, NO_PATCHES, _graph(), None, chain_nodes=chain_nodes)
     assert (r["n_nodes"], r["n_chains"], r["node_f1"], r["segment_f1"]) == (0, 0, 0.0, 0.0)
 
 
@@ -179,6 +221,9 @@ SQUARE_NET = _network(CORNERS, [[0, 1], [1, 2], [2, 3], [3, 0]])
     ({"radius": float("nan")}, _graph(), None, NO_PATCHES, r"expected radius > 0"),
     ({"min_jaccard": 0.0}, _graph(), None, NO_PATCHES, r"expected min_jaccard in \(0, 1\], got 0.0"),
     ({"min_jaccard": 1.5}, _graph(), None, NO_PATCHES, r"expected min_jaccard in \(0, 1\], got 1.5"),
+    ({"chain_nodes": "any"}, _graph(), None, NO_PATCHES,
+     r"expected chain_nodes in \('degree2', 'unmatched'\), got 'any'"),
+    ({"chain_nodes": ""}, _graph(), None, NO_PATCHES, r"expected chain_nodes in .*, got ''"),
     ({}, b"not json", None, NO_PATCHES, r"expected a CASSIE sketch_graph JSON"),
     ({}, _graph({"nodes": [{"id": 0, "position": [0, 0, 0]}]}), None, NO_PATCHES, r"segments\[\]\.nodes, got KeyError"),
     ({}, _graph({"nodes": [{"id": 0, "position": [0, 0]}], "segments": []}), None, NO_PATCHES,

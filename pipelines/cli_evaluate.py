@@ -11,6 +11,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from s2s_graph.errors import S2SError
 from s2s_graph.store import Store
 
@@ -127,7 +129,26 @@ def real_variant_section(args: argparse.Namespace, store: Store, *, overrides: d
                              progress=progress, overrides=overrides)
     evaluation = _artifact(store, record, "*", "evaluation")
     return {**section, "built": True, "variant": variant, "run_id": record["run_id"],
-            "n_sketches": len(evaluation["sketches"]), "summary": scores_summary(evaluation)}
+            "n_sketches": len(evaluation["sketches"]), "summary": scores_summary(evaluation),
+            "at_imprecision": _scores_at_imprecision(args, store, overrides, progress)}
+
+
+def _scores_at_imprecision(args: argparse.Namespace, store: Store, overrides: dict[str, dict[str, Any]] | None,
+                           progress: bool) -> dict[str, Any]:
+    """The real variant's junction and edge scores with ``evaluate_network.tolerance="imprecision"``
+    (τ from the GT strokes' own distance to their edges when that exceeds the inkWidth), and the
+    median of that imprecision over the sketches, metres."""
+    from nodes.report.evaluation_markdown import IMPRECISION_ROWS
+
+    from .cli_classifier import _run_targets
+
+    tolerant = {**(overrides or {})}
+    tolerant["evaluate_network"] = {**tolerant.get("evaluate_network", {}), "tolerance": "imprecision"}
+    _, record = _run_targets(argparse.Namespace(**{**vars(args), "dataset": REAL_VARIANT}), ("network_scores",),
+                             progress=progress, overrides=tolerant)
+    scores = _artifact(store, record, "*", "network_scores")
+    return {**{k: scores[k] for k in IMPRECISION_ROWS},
+            "imprecision_median_m": float(np.median([r["imprecision"] for r in scores["sketches"]]))}
 
 
 def evaluate(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, bytes], str]:

@@ -52,6 +52,10 @@ def _cassie_tuning_section(tuning: dict[str, Any] | None) -> list[str]:
                      "one-to-one."), "", cassie_markdown(tuning)]
 
 
+#: The rows of section 7's second table (what ``real_variant["at_imprecision"]`` holds).
+IMPRECISION_ROWS = ("junction_precision", "junction_recall", "junction_f1", "edge_precision", "edge_recall", "edge_f1")
+
+
 def _real_variant_section(section: dict[str, Any] | None) -> list[str]:
     if section is None:
         return []
@@ -63,6 +67,13 @@ def _real_variant_section(section: dict[str, Any] | None) -> list[str]:
               **{k: summary[k] for k in TARGETS if k in summary}}
     lines += [f"{section['n_sketches']} sketches, run `{section['run_id']}`.", ""]
     lines += _table(["score", "value"], [[k, _f(v, 4 if k == "chamfer" else 3)] for k, v in values.items()])
+    loose = section.get("at_imprecision")
+    if loose:
+        lines += ["", "The same junction and edge scores with the tolerance of the drawing's imprecision "
+                      f"(`evaluate_network.tolerance=imprecision`: τ = 2 × the larger of the median inkWidth and "
+                      f"the GT Shape strokes' median distance to their GT edges; median over the sketches "
+                      f"{loose['imprecision_median_m'] * 100:.2f} cm):", ""]
+        lines += _table(["score", "value"], [[k, _f(loose[k])] for k in IMPRECISION_ROWS])
     lines += ["", "Baselines on the same sketches:", ""]
     lines += _table(["method", "Chamfer", "F@1%"],
                     [[LABELS.get(name, name), _f(b["chamfer"], 4), _f(b["fscore_1pct"])]

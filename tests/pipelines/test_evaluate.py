@@ -127,7 +127,13 @@ def test_a_built_real_variant_gets_its_section(evaluated, capsys):
         assert section["summary"]["junction_f1"] == report["summary"]["junction_f1"]
         assert section["summary"]["baselines"]["poisson"] == report["summary"]["baselines"]["poisson"]
         assert store.read_run(section["run_id"])["summary"]["computed"] == 0
+        # strokes as precise as the ink: the drawing's imprecision is below the inkWidth, so the
+        # tolerance and the scores are the default ones
+        loose = section["at_imprecision"]
+        assert loose["junction_f1"] == section["summary"]["junction_f1"] and 0 <= loose["edge_f1"] <= 1
+        assert 0 < loose["imprecision_median_m"] < 0.01
         text = (tmp / "reports" / "report.md").read_text()
         assert "## 7. Dataset variant mrsketch47-real" in text and "Not built in this store" not in text
+        assert "tolerance of the drawing's imprecision" in text.split("## 7.")[1]
     finally:
         store.remove(store.path("datasets", "mrsketch47-real.json"))

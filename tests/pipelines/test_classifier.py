@@ -42,23 +42,20 @@ def test_every_dataset_sketch_is_classified_by_a_model_that_never_saw_it(built):
     assert not types.fallback.any()
 
 
-def test_same_inputs_same_classifier_bytes(built, tmp_path):
-    from pipelines.dataset import dataset_job
-    from s2s_graph.executor import Scheduler, run
+def test_same_inputs_same_classifier_bytes(built):
+    from nodes.classify.train_classifier import train_classifier
     from s2s_graph.store import Store
 
     from .conftest import SMALL_GRIDS
 
     store, record = built
-    again_store = Store(str(tmp_path / "again"))
     source = artifact(store, record, "*", "training_set")
     assert source.n_strokes == 4181
-    # the classifier artifact's hash is its bytes' digest: equal hashes mean byte-identical models
-    hashes = {e["node"]: e["outputs"] for e in record["executions"] if e["item"] == "*"}
-    again = run(dataset_job(), again_store, SMALL_GRIDS, scheduler=Scheduler("processes", workers=2), progress=False,
-                targets=["classifier"])
-    again_hashes = {e["node"]: e["outputs"] for e in again["executions"] if e["item"] == "*"}
-    assert again_hashes["train_classifier"] == hashes["train_classifier"]
+    trained = next(e for e in record["executions"] if e["node"] == "train_classifier")
+    again = train_classifier(source, artifact(store, record, "*", "relevance"), **SMALL_GRIDS["train_classifier"])
+    # an artifact's hash is its bytes' digest: the model trained here, in this process, is byte for
+    # byte the one a worker process trained in the session build
+    assert Store("memory://again").put(again) == trained["outputs"]["classifier"]
 
 
 def _cassie_sketches():

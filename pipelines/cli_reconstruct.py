@@ -41,9 +41,11 @@ METRICS: dict[str, tuple[str, str, str]] = {
 }
 #: What the dataset run must make for the table and the reconstructions (``report`` of every sketch).
 TABLE_TARGETS = ("classifier", "counts", "network_scores", "surface_scores")
-#: What it must make per sketch when only a few are asked for: the classifier still learns from
-#: every sketch, but the networks and surfaces of the others are not built.
+#: What it must make per sketch when only a few are asked for, in place of the dataset-wide
+#: targets: the classifier still learns from every sketch, but the networks and surfaces of the
+#: others are not built.
 SKETCH_TARGETS = ("counts", "network_evaluation", "surface_evaluation")
+DATASET_WIDE_TARGETS = ("counts", "network_scores", "surface_scores")
 NO_SCRIBBLES = "no Scribble strokes found: faces found by global cycle search"
 
 
@@ -322,7 +324,7 @@ def _dataset_run(args: argparse.Namespace, overrides: Overrides, targets: tuple[
 
 def table_targets(targets: tuple[str, ...], only: list[str]) -> tuple[str, ...]:
     """*targets* with the dataset-wide scores replaced by the per-sketch evaluations of *only*."""
-    kept = tuple(t for t in targets if t not in ("counts", "network_scores", "surface_scores"))
+    kept = tuple(t for t in targets if t not in DATASET_WIDE_TARGETS)
     return (*kept, *(f"{name}@{i}" for i in only for name in SKETCH_TARGETS))
 
 

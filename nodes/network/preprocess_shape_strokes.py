@@ -188,14 +188,12 @@ def preprocess_shape_strokes(
     spacing_width : float
         Each Shape stroke's width is at least this multiple of the measured over-sketch
         spacing of the Shape strokes (module docstring, "Effective width"), >= 0. Default
-        0: the recorded inkWidth, the paper's. 2.0 suits strokes drawn as imprecisely as
-        people's (the spacing is a median, and strokes of one curve stray from each other by
-        several times it in places, so the 1.5-width matching radius then reaches most of
-        them): it groups their over-sketched strokes better, but the consolidated curves and
-        junctions do not yet come closer to the intended ones, so it is not the default.
-        Strokes drawn as precisely as the paper presumes (spacing under half the inkWidth),
-        sketches whose curves are drawn once, and widths the source did not record keep
-        their width.
+        0: the recorded inkWidth, the paper's. 2.0 is meant for strokes drawn as imprecisely
+        as people's: the spacing is a median, and strokes of one curve stray from each other
+        by several times it in places, so the 1.5-width matching radius then reaches most of
+        them. Strokes drawn as precisely as the paper presumes (spacing under half the
+        inkWidth), sketches whose curves are drawn once, and widths the source did not record
+        keep their width.
 
     Returns
     -------

@@ -9,7 +9,8 @@ those distances not above ``0.05 d`` (samples beside another stroke: over-sketch
 junctions). The median is robust to the strokes that merely pass near each other; the
 ``0.05 d`` bound leaves out the samples of strokes drawn alone.
 
-Two refinements are options, for strokes that stray by many sample steps from each other:
+Three refinements are options, for strokes that stray by many sample steps from each other
+and for sketches whose curves are each drawn once:
 
 * ``neighbours`` — by default the nearest sample of another stroke is looked for among a
   sample's 64 nearest samples, which covers ±32 steps of its own stroke: when the other

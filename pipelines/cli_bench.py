@@ -34,12 +34,13 @@ import tempfile
 import time
 from typing import Any
 
+from s2s_graph.cli import scheduler_from_args
 from s2s_graph.errors import S2SError
 from s2s_graph.executor import Scheduler, run
 from s2s_graph.records import output_hash
 from s2s_graph.store import Store
 
-from .cli_dataset import DEFAULT_NAME, _overrides, _scheduler, _variant, dataset_job
+from .dataset_variants import DEFAULT_NAME, dataset_job, read_variant, variant_overrides
 from .runtimes import PAPER_STAGES, compute_seconds, paper_runtime_table, stage_seconds
 from .synth import LAYOUTS, TILE_STROKES, synth_document
 
@@ -77,17 +78,17 @@ def dataset_inputs(args: argparse.Namespace, tmp: str) -> tuple[Store, dict[str,
     ``--store`` when it exists (its classifier, trained there on first use), else a store in
     *tmp* with :data:`SMALL_GRIDS`; ``--set`` / ``--params`` apply on top.
     """
-    from s2s_graph.cli import _storage_options
+    from s2s_graph.cli import storage_options
     from s2s_graph.params import overrides_from
 
     missing = _is_missing(args.store)
     store = (Store(os.path.join(tmp, "dataset"), verify=args.verify) if missing
-             else Store(args.store, _storage_options(args), verify=args.verify))
-    overrides: dict[str, dict[str, Any]] = _overrides(_variant(store, DEFAULT_NAME))
+             else Store(args.store, storage_options(args), verify=args.verify))
+    overrides: dict[str, dict[str, Any]] = variant_overrides(read_variant(store, DEFAULT_NAME))
     for layer in (SMALL_GRIDS if missing else {}, overrides_from(args.sets, args.params)):
         for name, params in layer.items():
             overrides.setdefault(name, {}).update(params)
-    record = run(dataset_job(), store, overrides, scheduler=_scheduler(args), progress=False,
+    record = run(dataset_job(), store, overrides, scheduler=scheduler_from_args(args), progress=False,
                  targets=("classifier", "counts"))
     if output_hash(record, "*", "classifier") is None:
         raise S2SError(f"the dataset's classifier could not be trained in {store.url}")
@@ -156,7 +157,7 @@ def bench_scaling(args: argparse.Namespace) -> dict[str, Any]:
     if not sizes:
         raise S2SError("expected at least one size in --sizes")
     given = args.scheduler or args.cluster or args.address
-    scheduler = _scheduler(args) if given else Scheduler("sync")
+    scheduler = scheduler_from_args(args) if given else Scheduler("sync")
     rows = []
     with tempfile.TemporaryDirectory(prefix="s2s-bench-scaling-") as tmp:
         source, record = dataset_inputs(args, tmp)
@@ -249,7 +250,7 @@ def bench_paper_runtimes(args: argparse.Namespace) -> dict[str, Any]:
 
     from .cli_evaluate import machine
 
-    scheduler = _scheduler(args)
+    scheduler = scheduler_from_args(args)
     with tempfile.TemporaryDirectory(prefix="s2s-bench-runtimes-") as tmp:
         source, record = dataset_inputs(args, tmp)
         sketches = _dataset_sketches(args, record, list(PAPER_RUNTIMES))

@@ -8,11 +8,12 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from s2s_graph.cli import scheduler_from_args, store_from_args
 from s2s_graph.errors import S2SError
 from s2s_graph.executor import run
 from s2s_graph.store import Store
 
-from .cli_dataset import DEFAULT_NAME, _artifact, _overrides, _scheduler, _store, _variant
+from .dataset_variants import DEFAULT_NAME, read_variant, stored_artifact, variant_overrides
 
 
 def _jobs() -> tuple[Any, Any]:  # imported late: the simulator's and the geometry stack's imports are slow
@@ -33,12 +34,12 @@ def calibrate(args: argparse.Namespace, *, progress: bool = True) -> tuple[Store
 
     dataset, job = _jobs()
     theirs, ours = split_overrides(args, job, dataset)
-    store = _store(args)
-    overrides = _overrides(_variant(store, args.dataset))
+    store = store_from_args(args)
+    overrides = variant_overrides(read_variant(store, args.dataset))
     for name, params in theirs.items():
         overrides.setdefault(name, {}).update(params)
     bar = False if args.quiet else None
-    record = run(dataset, store, overrides, scheduler=_scheduler(args), progress=progress, bar=bar, targets=("sketch",))
+    record = run(dataset, store, overrides, scheduler=scheduler_from_args(args), progress=progress, bar=bar, targets=("sketch",))
     sketches = {e["item"]: e["outputs"]["sketch"] for e in record["executions"]
                 if e["node"] == "simulate_sketch" and e["outputs"]}
     failed = [e for e in record["executions"] if e["status"] == "failed"]
@@ -46,12 +47,12 @@ def calibrate(args: argparse.Namespace, *, progress: bool = True) -> tuple[Store
         raise S2SError(f"dataset {args.dataset}: {len(failed)} sketches failed, first {failed[0]['item']}: "
                        f"{failed[0]['error']}")
     ours["items"] = {"sketches": sketches, "directory": str(args.real)}
-    calibration = run(job, store, ours, scheduler=_scheduler(args), progress=progress, bar=bar)
+    calibration = run(job, store, ours, scheduler=scheduler_from_args(args), progress=progress, bar=bar)
     failed = [e for e in calibration["executions"] if e["status"] == "failed"]
     if failed:
         raise S2SError(f"calibrate: {len(failed)} executions failed, first {failed[0]['item']}/{failed[0]['node']}: "
                        f"{failed[0]['error']}")
-    return store, calibration, _artifact(store, calibration, "*", "calibration"), sketches
+    return store, calibration, stored_artifact(store, calibration, "*", "calibration"), sketches
 
 
 def _cell(value: float | None) -> str:
@@ -74,7 +75,7 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     if args.output:
         out = Path(args.output)
         out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_bytes(_artifact(store, record, "*", "calibration_plot"))
+        out.write_bytes(stored_artifact(store, record, "*", "calibration_plot"))
         print(f"s2s: wrote {out}", file=sys.stderr)
     if args.json:
         print(json.dumps(table, indent=2))

@@ -11,40 +11,20 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from s2s_graph.errors import InputError, S2SError
+from s2s_graph.cli import scheduler_from_args
+from s2s_graph.errors import InputError
 from s2s_graph.executor import run
 from s2s_graph.store import Store
 
-from .cli_dataset import (
+from .dataset_variants import (
     DEFAULT_NAME,
-    _artifact,
-    _overrides,
-    _scheduler,
-    _store,
-    _variant,
     dataset_job,
+    run_variant_targets,
+    stored_artifact,
+    variant_overrides,
 )
 
 REPORT_TARGETS = ("relevance", "ablation")
-
-
-def _run_targets(args: argparse.Namespace, targets: tuple[str, ...], *, progress: bool,
-                 overrides: dict[str, dict[str, Any]] | None = None) -> tuple[Store, dict]:
-    """Run the dataset variant ``args.dataset`` up to *targets* with the ``--set`` / ``--params``
-    overrides (or *overrides*, already parsed, instead); raise on any failed execution."""
-    from s2s_graph.params import overrides_from
-
-    store = _store(args)
-    user = overrides_from(args.sets, args.params) if overrides is None else overrides
-    overrides = _overrides(_variant(store, args.dataset))
-    for node_name, params in user.items():
-        overrides.setdefault(node_name, {}).update(params)
-    record = run(dataset_job(), store, overrides, scheduler=_scheduler(args), progress=progress,
-                 bar=False if args.quiet else None, targets=targets)
-    failed = [e for e in record["executions"] if e["status"] == "failed"]
-    if failed:
-        raise S2SError(f"{len(failed)} executions failed, first {failed[0]['item']}/{failed[0]['node']}: {failed[0]['error']}")
-    return store, record
 
 
 def report_json(relevance: dict[str, Any], ablation: dict[str, Any]) -> dict[str, Any]:
@@ -93,9 +73,9 @@ def report_markdown(relevance: dict[str, Any], ablation: dict[str, Any]) -> str:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    store, record = _run_targets(args, REPORT_TARGETS, progress=not args.json)
-    relevance = _artifact(store, record, "*", "relevance")
-    ablation = _artifact(store, record, "*", "ablation")
+    store, record = run_variant_targets(args, REPORT_TARGETS, progress=not args.json)
+    relevance = stored_artifact(store, record, "*", "relevance")
+    ablation = stored_artifact(store, record, "*", "ablation")
     if args.json:
         print(json.dumps(report_json(relevance, ablation), indent=2))
     else:
@@ -109,8 +89,8 @@ def cmd_classify(args: argparse.Namespace) -> int:
     from nodes.features.stroke_features import stroke_features
     from nodes.sketch.import_sketch import import_sketch
 
-    store, record = _run_targets(args, ("classifier",), progress=False)
-    classifier = _artifact(store, record, "*", "classifier")
+    store, record = run_variant_targets(args, ("classifier",), progress=False)
+    classifier = stored_artifact(store, record, "*", "classifier")
     results, status = [], 0
     for name in args.files:
         path = Path(name)
@@ -159,8 +139,8 @@ def bench_classifier(args: argparse.Namespace) -> dict[str, Any]:
 
     with tempfile.TemporaryDirectory(prefix="s2s-bench-classifier-") as tmp:
         store = Store(os.path.join(tmp, "store"))
-        scheduler = _scheduler(args)
-        overrides = _overrides({"seed": 0, "noise_scale": 1.0})
+        scheduler = scheduler_from_args(args)
+        overrides = variant_overrides({"seed": 0, "noise_scale": 1.0})
         t = time.perf_counter()
         record = run(dataset_job(), store, overrides, scheduler=scheduler, progress=False)
         cold = time.perf_counter() - t
@@ -170,8 +150,8 @@ def bench_classifier(args: argparse.Namespace) -> dict[str, Any]:
         seconds = {e["node"]: e["seconds"] for e in record["executions"] if e["item"] == "*"}
         sketches = {e["item"]: store.load(e["outputs"]["sketch"]) for e in record["executions"]
                     if e["node"] == "simulate_sketch"}
-        classifier = _artifact(store, record, "*", "classifier")
-        scores = _artifact(store, record, "*", "classification_scores")
+        classifier = stored_artifact(store, record, "*", "classifier")
+        scores = stored_artifact(store, record, "*", "classification_scores")
         failed = record["summary"]["failed"]
     big = sketches["P09_04"]
     p09 = _best_of(5, lambda: stroke_features(big))

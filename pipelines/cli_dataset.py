@@ -10,45 +10,19 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+from s2s_graph.cli import scheduler_from_args, store_from_args
 from s2s_graph.errors import S2SError
-from s2s_graph.executor import Scheduler, run
-from s2s_graph.records import output_hash
+from s2s_graph.executor import run
 from s2s_graph.store import Store
 
-
-def dataset_job():  # imported late: the simulator's imports are slow and most commands need none
-    from .dataset import dataset_job as job
-
-    return job()
-
-DEFAULT_NAME = "mrsketch47"
-#: The simulator's noise models (``simulate_sketch(noise_model=…)``); variants recorded before
-#: the models existed were all drawn with the first.
-NOISE_MODELS = ("paper", "real")
-
-
-def _variant(store: Store, name: str) -> dict[str, Any]:
-    record = store.read_json(store.path("datasets", f"{name}.json"))
-    if record is None:
-        if name == DEFAULT_NAME:
-            return {"name": name, "seed": 0, "noise_scale": 1.0, "noise": NOISE_MODELS[0]}
-        raise S2SError(f"dataset '{name}' is not built in {store.url}: run `s2s dataset build --name {name}`")
-    return {"noise": NOISE_MODELS[0], **record}
-
-
-def _overrides(variant: dict[str, Any]) -> dict[str, dict[str, Any]]:
-    return {"simulate_sketch": {"seed": variant["seed"], "noise_scale": variant["noise_scale"],
-                                "noise_model": variant.get("noise", NOISE_MODELS[0])}}
-
-
-def _store(args: argparse.Namespace) -> Store:
-    from s2s_graph.cli import _storage_options
-
-    return Store(args.store, _storage_options(args), verify=args.verify)
-
-
-def _scheduler(args: argparse.Namespace) -> Scheduler:
-    return Scheduler.from_options(args.scheduler, args.cluster, args.address, args.workers)
+from .dataset_variants import (
+    DEFAULT_NAME,
+    NOISE_MODELS,
+    dataset_job,
+    read_variant,
+    stored_artifact,
+    variant_overrides,
+)
 
 
 #: What ``s2s dataset build`` makes: the sketches, their table and features, the relevance table
@@ -58,18 +32,10 @@ BUILD_TARGETS = ("dataset_stats", "relevance")
 
 def _run_variant(args: argparse.Namespace, variant: dict[str, Any], *, progress: bool = True,
                  targets: tuple[str, ...] = BUILD_TARGETS) -> tuple[Store, dict]:
-    store = _store(args)
-    record = run(dataset_job(), store, _overrides(variant), scheduler=_scheduler(args), progress=progress,
+    store = store_from_args(args)
+    record = run(dataset_job(), store, variant_overrides(variant), scheduler=scheduler_from_args(args), progress=progress,
                  bar=False if getattr(args, "quiet", False) else None, targets=targets)
     return store, record
-
-
-def _artifact(store: Store, record: dict, item: str, name: str) -> Any:
-    content_hash = output_hash(record, item, name)
-    if content_hash is not None:
-        return store.load(content_hash)
-    failed = [e for e in record["executions"] if e["item"] == item and e["status"] == "failed"]
-    raise S2SError(f"no '{name}' for {item}: {failed[0]['error'] if failed else 'unknown sketch id'}")
 
 
 def _print_table(table: dict[str, Any]) -> None:
@@ -89,14 +55,14 @@ def cmd_build(args: argparse.Namespace) -> int:
     print(f"s2s: dataset {args.name}: {summary['nodes']} executions: computed {summary['computed']}, "
           f"cached {summary['cached']}, failed {summary['failed']} in {summary['wall_s']:.1f} s", file=sys.stderr)
     if not summary["failed"]:
-        _print_table(_artifact(store, record, "*", "dataset_stats"))
+        _print_table(stored_artifact(store, record, "*", "dataset_stats"))
     return 1 if summary["failed"] else 0
 
 
 def cmd_stats(args: argparse.Namespace) -> int:
-    store = _store(args)
-    _, record = _run_variant(args, _variant(store, args.name), progress=not args.json, targets=("dataset_stats",))
-    table = _artifact(store, record, "*", "dataset_stats")
+    store = store_from_args(args)
+    _, record = _run_variant(args, read_variant(store, args.name), progress=not args.json, targets=("dataset_stats",))
+    table = stored_artifact(store, record, "*", "dataset_stats")
     if args.json:
         print(json.dumps(table, indent=2))
     else:
@@ -110,8 +76,8 @@ def cmd_stats(args: argparse.Namespace) -> int:
 def cmd_export(args: argparse.Namespace) -> int:
     from nodes.sketch.write_s2s_json import write_s2s_json
 
-    store = _store(args)
-    _, record = _run_variant(args, _variant(store, args.name), targets=("sketch",))
+    store = store_from_args(args)
+    _, record = _run_variant(args, read_variant(store, args.name), targets=("sketch",))
     os.makedirs(args.dir, exist_ok=True)
     wanted = [i for text in args.only for i in text.split(",") if i]
     unknown = [i for i in wanted if i not in record["items"]]
@@ -120,7 +86,7 @@ def cmd_export(args: argparse.Namespace) -> int:
     items = [i for i in record["items"] if not wanted or i in wanted]
     for item in items:
         with open(os.path.join(args.dir, f"{item}.json"), "wb") as fh:
-            fh.write(write_s2s_json(_artifact(store, record, item, "sketch")))
+            fh.write(write_s2s_json(stored_artifact(store, record, item, "sketch")))
     print(f"s2s: wrote {len(items)} sketches to {args.dir}", file=sys.stderr)
     return 0
 
@@ -128,9 +94,9 @@ def cmd_export(args: argparse.Namespace) -> int:
 def cmd_preview(args: argparse.Namespace) -> int:
     from nodes.report.render_preview import render_preview
 
-    store = _store(args)
-    _, record = _run_variant(args, _variant(store, args.name), progress=False, targets=("sketch",))
-    png = render_preview(_artifact(store, record, args.id, "sketch"))
+    store = store_from_args(args)
+    _, record = _run_variant(args, read_variant(store, args.name), progress=False, targets=("sketch",))
+    png = render_preview(stored_artifact(store, record, args.id, "sketch"))
     with open(args.output, "wb") as fh:
         fh.write(png)
     print(f"s2s: wrote {args.output}", file=sys.stderr)
@@ -197,12 +163,12 @@ def bench_dataset(args: argparse.Namespace) -> dict[str, Any]:
     """Build all 47 sketches cold into a fresh store and report the figures."""
     with tempfile.TemporaryDirectory(prefix="s2s-bench-dataset-") as tmp:
         store = Store(os.path.join(tmp, "store"))
-        scheduler = _scheduler(args)
+        scheduler = scheduler_from_args(args)
         t = time.perf_counter()
-        record = run(dataset_job(), store, _overrides({"seed": 0, "noise_scale": 1.0, "noise": NOISE_MODELS[0]}), scheduler=scheduler,
+        record = run(dataset_job(), store, variant_overrides({"seed": 0, "noise_scale": 1.0, "noise": NOISE_MODELS[0]}), scheduler=scheduler,
                      progress=False, targets=("dataset_stats",))
         cold = time.perf_counter() - t
-        table = _artifact(store, record, "*", "dataset_stats")
+        table = stored_artifact(store, record, "*", "dataset_stats")
         seconds = [e["seconds"] for e in record["executions"] if e["node"] == "simulate_sketch"]
     return {
         "sketches": len(seconds),

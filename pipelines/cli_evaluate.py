@@ -13,11 +13,12 @@ from typing import Any
 
 import numpy as np
 
+from s2s_graph.cli import scheduler_from_args
 from s2s_graph.errors import S2SError
 from s2s_graph.store import Store
 
 from .cassie import CASSIE_DEFAULT, CASSIE_TUNING
-from .cli_dataset import DEFAULT_NAME, _artifact, _scheduler, _variant
+from .dataset_variants import DEFAULT_NAME, read_variant, run_variant_targets, stored_artifact
 from .runtimes import PAPER_STAGES, compute_seconds, paper_runtime_table, stage_seconds
 
 #: The dataset artifacts the report reads (everything it prints comes from these and the CASSIE job's).
@@ -71,7 +72,7 @@ def build_report(store: Store, record: dict[str, Any], cassie: dict[str, Any] | 
 
     from .cli_classifier import report_json
 
-    evaluation = _artifact(store, record, "*", "evaluation")
+    evaluation = stored_artifact(store, record, "*", "evaluation")
     stage_nodes = {n for nodes in PAPER_STAGES.values() for n in nodes}
     seconds = compute_seconds(store, record, stage_nodes)
     rows = [{**r, "seconds": stage_seconds(seconds, r["id"])} for r in evaluation["sketches"]]
@@ -85,14 +86,14 @@ def build_report(store: Store, record: dict[str, Any], cassie: dict[str, Any] | 
             **{s: round(sum(r["seconds"][s] for r in rows), 2) for s in PAPER_STAGES},
         },
     }
-    relevance = _artifact(store, record, "*", "relevance")
-    ablation = _artifact(store, record, "*", "ablation")
-    network, surface = (_artifact(store, record, "*", n) for n in ("network_scores", "surface_scores"))
+    relevance = stored_artifact(store, record, "*", "relevance")
+    ablation = stored_artifact(store, record, "*", "ablation")
+    network, surface = (stored_artifact(store, record, "*", n) for n in ("network_scores", "surface_scores"))
     return {
         "dataset": {**{k: variant.get(k) for k in ("name", "seed", "noise_scale")}, "run_id": record["run_id"],
                     "store": store.url},
         "summary": summary,
-        "dataset_table": _artifact(store, record, "*", "dataset_stats"),
+        "dataset_table": stored_artifact(store, record, "*", "dataset_stats"),
         "classifier": report_json(relevance, ablation),
         "sketches": rows,
         "means": means,
@@ -119,15 +120,13 @@ def real_variant_section(args: argparse.Namespace, store: Store, *, overrides: d
     """The main scores of the dataset variant :data:`REAL_VARIANT` when it is built in *store*
     (its evaluation computed, or read from the cache, with the dataset job's *overrides*, by
     default ``--set`` / ``--params``); otherwise ``built`` False and the command that builds it."""
-    from .cli_classifier import _run_targets
-
     section: dict[str, Any] = {"name": REAL_VARIANT, "build": REAL_VARIANT_BUILD}
     variant = store.read_json(store.path("datasets", f"{REAL_VARIANT}.json"))
     if variant is None:
         return {**section, "built": False}
-    _, record = _run_targets(argparse.Namespace(**{**vars(args), "dataset": REAL_VARIANT}), ("evaluation",),
+    _, record = run_variant_targets(argparse.Namespace(**{**vars(args), "dataset": REAL_VARIANT}), ("evaluation",),
                              progress=progress, overrides=overrides)
-    evaluation = _artifact(store, record, "*", "evaluation")
+    evaluation = stored_artifact(store, record, "*", "evaluation")
     return {**section, "built": True, "variant": variant, "run_id": record["run_id"],
             "n_sketches": len(evaluation["sketches"]), "summary": scores_summary(evaluation),
             "at_imprecision": _scores_at_imprecision(args, store, overrides, progress)}
@@ -140,13 +139,11 @@ def _scores_at_imprecision(args: argparse.Namespace, store: Store, overrides: di
     median of that imprecision over the sketches, metres."""
     from nodes.report.evaluation_markdown import IMPRECISION_ROWS
 
-    from .cli_classifier import _run_targets
-
     tolerant = {**(overrides or {})}
     tolerant["evaluate_network"] = {**tolerant.get("evaluate_network", {}), "tolerance": "imprecision"}
-    _, record = _run_targets(argparse.Namespace(**{**vars(args), "dataset": REAL_VARIANT}), ("network_scores",),
+    _, record = run_variant_targets(argparse.Namespace(**{**vars(args), "dataset": REAL_VARIANT}), ("network_scores",),
                              progress=progress, overrides=tolerant)
-    scores = _artifact(store, record, "*", "network_scores")
+    scores = stored_artifact(store, record, "*", "network_scores")
     return {**{k: scores[k] for k in IMPRECISION_ROWS},
             "imprecision_median_m": float(np.median([r["imprecision"] for r in scores["sketches"]]))}
 
@@ -155,24 +152,24 @@ def evaluate(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, bytes]
     """Run (cached) what the report needs and build it: the report, its PNG plots, the classifier tables (markdown)."""
     from nodes.report.evaluation_plots import evaluation_plots
 
-    from .cli_classifier import _run_targets, report_markdown
-    from .cli_network import cassie_networks, cassie_summary, split_overrides
+    from .cli_classifier import report_markdown
+    from .cli_network import cassie_networks, cassie_summary, split_cassie_overrides
 
-    dataset_overrides, cassie_overrides = split_overrides(args)  # the method's --set for the CASSIE sketches too
-    store, record = _run_targets(args, REPORT_TARGETS, progress=not args.json, overrides=dataset_overrides)
+    dataset_overrides, cassie_overrides = split_cassie_overrides(args)  # the method's --set for the CASSIE sketches too
+    store, record = run_variant_targets(args, REPORT_TARGETS, progress=not args.json, overrides=dataset_overrides)
     classifier = next(e["outputs"]["classifier"] for e in record["executions"] if "classifier" in e["outputs"])
     cassie = cassie_record = tuning = None
     if (Path(args.cassie) / "sketch_history").is_dir():
         cassie, cassie_record = cassie_networks(store, classifier, directory=Path(args.cassie),
-                                                overrides=cassie_overrides, scheduler=_scheduler(args))
+                                                overrides=cassie_overrides, scheduler=scheduler_from_args(args))
     if (Path(args.cassie_tuning) / "sketch_history").is_dir():
         scores, tuning_record = cassie_networks(store, classifier, directory=Path(args.cassie_tuning),
-                                                overrides=cassie_overrides, scheduler=_scheduler(args))
+                                                overrides=cassie_overrides, scheduler=scheduler_from_args(args))
         tuning = {**cassie_summary(scores), "directory": str(args.cassie_tuning), "run_id": tuning_record["run_id"]}
-    report = build_report(store, record, cassie, cassie_record, _variant(store, args.dataset), cassie_tuning=tuning,
+    report = build_report(store, record, cassie, cassie_record, read_variant(store, args.dataset), cassie_tuning=tuning,
                           real_variant=real_variant_section(args, store, overrides=dataset_overrides,
                                                             progress=not args.json))
-    tables = report_markdown(_artifact(store, record, "*", "relevance"), _artifact(store, record, "*", "ablation"))
+    tables = report_markdown(stored_artifact(store, record, "*", "relevance"), stored_artifact(store, record, "*", "ablation"))
     return report, evaluation_plots(report), tables
 
 

@@ -9,12 +9,13 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from s2s_graph.cli import scheduler_from_args
 from s2s_graph.errors import S2SError
 from s2s_graph.executor import run
 from s2s_graph.store import Store
 
 from .cassie import CASSIE_DEFAULT
-from .cli_dataset import DEFAULT_NAME, _artifact, _overrides, _scheduler, dataset_job
+from .dataset_variants import DEFAULT_NAME, dataset_job, run_variant_targets, stored_artifact, variant_overrides
 from .runtimes import compute_seconds, timed
 
 STAGES = ("preprocess_shape_strokes", "cluster_shape_strokes", "consolidate_clusters", "recover_topology")
@@ -29,17 +30,17 @@ def bench_network(args: argparse.Namespace) -> dict[str, Any]:
 
     with tempfile.TemporaryDirectory(prefix="s2s-bench-network-") as tmp:
         store = Store(os.path.join(tmp, "store"))
-        scheduler = _scheduler(args)
+        scheduler = scheduler_from_args(args)
         # small grids: the classifier is not what this benchmark measures
-        overrides = {**_overrides({"seed": 0, "noise_scale": 1.0}),
+        overrides = {**variant_overrides({"seed": 0, "noise_scale": 1.0}),
                      "train_classifier": {"rf_n_estimators": (100,), "rf_min_samples_leaf": (1,)}}
         record = run(dataset_job(), store, overrides, scheduler=scheduler, progress=False, targets=("network_scores",))
         per_stage = {s: sum(e["seconds"] or 0.0 for e in record["executions"] if e["node"] == s) for s in STAGES}
         slowest = {s: max(((e["seconds"] or 0.0, e["item"]) for e in record["executions"] if e["node"] == s))
                    for s in STAGES}
-        sketch = _artifact(store, record, "P09_04", "sketch")
-        types = _artifact(store, record, "P09_04", "stroke_types")
-        scores = _artifact(store, record, "*", "network_scores")
+        sketch = stored_artifact(store, record, "P09_04", "sketch")
+        types = stored_artifact(store, record, "P09_04", "stroke_types")
+        scores = stored_artifact(store, record, "*", "network_scores")
     seconds: dict[str, float] = {}
     strokes = timed(seconds, "preprocess_shape_strokes", lambda: preprocess_shape_strokes(sketch, types))
     clusters = timed(seconds, "cluster_shape_strokes", lambda: cluster_shape_strokes(strokes))
@@ -67,10 +68,8 @@ REPORT_KEYS = ("cluster_ari", "cluster_purity", "piece_ari", "junction_precision
 
 def cmd_report(args: argparse.Namespace) -> int:
     """Dataset means and per-sketch rows of the network scores (computed, or read from the cache)."""
-    from .cli_classifier import _run_targets
-
-    store, record = _run_targets(args, ("network_scores",), progress=not args.json)
-    scores = _artifact(store, record, "*", "network_scores")
+    store, record = run_variant_targets(args, ("network_scores",), progress=not args.json)
+    scores = stored_artifact(store, record, "*", "network_scores")
     if args.json:
         print(json.dumps(scores, indent=2))
         return 0
@@ -89,7 +88,7 @@ def cassie_networks(store: Store, classifier: str, *, directory: Path = CASSIE_D
                     scheduler: Any = None, progress: bool = False) -> tuple[dict[str, Any], dict[str, Any]]:
     """Run the (cached) ``cassie`` job: every sketch of *directory* (or the stems *only*) with
     *classifier* (a content hash) and the parameter *overrides* of its nodes (see
-    :func:`split_overrides`).
+    :func:`split_cassie_overrides`).
 
     Returns the ``cassie_scores`` artifact (rows with counts, Shape strokes by our classifier and,
     where a ``sketch_graph`` exists, junction recall and node / segment scores within *radius*;
@@ -106,10 +105,10 @@ def cassie_networks(store: Store, classifier: str, *, directory: Path = CASSIE_D
     if failed:
         raise S2SError(f"CASSIE: {len(failed)} executions failed, first {failed[0]['item']}/{failed[0]['node']}: "
                        f"{failed[0]['error']}")
-    return _artifact(store, record, "*", "cassie_scores"), record
+    return stored_artifact(store, record, "*", "cassie_scores"), record
 
 
-def split_overrides(args: argparse.Namespace) -> tuple[dict[str, dict[str, Any]], dict[str, dict[str, Any]]]:
+def split_cassie_overrides(args: argparse.Namespace) -> tuple[dict[str, dict[str, Any]], dict[str, dict[str, Any]]]:
     """``--set`` / ``--params`` split between the dataset job (whose classifier types the strokes)
     and the ``cassie`` job: a method stage's parameters go to both, ``items`` to the dataset job
     (the command sets the CASSIE job's), the CASSIE scoring nodes' to the CASSIE job only."""
@@ -131,9 +130,7 @@ def dataset_classifier(args: argparse.Namespace, *, progress: bool = False,
 
     *overrides* (parsed) replace ``args.sets`` / ``args.params`` for the dataset job.
     """
-    from .cli_classifier import _run_targets
-
-    store, record = _run_targets(args, ("classifier",), progress=progress, overrides=overrides)
+    store, record = run_variant_targets(args, ("classifier",), progress=progress, overrides=overrides)
     return store, next(e["outputs"]["classifier"] for e in record["executions"] if "classifier" in e["outputs"])
 
 
@@ -159,11 +156,11 @@ def cassie_summary(scores: dict[str, Any], seconds: dict[str, float] | None = No
 def cmd_cassie(args: argparse.Namespace) -> int:
     from nodes.report.cassie_markdown import cassie_markdown
 
-    dataset_overrides, cassie_overrides = split_overrides(args)
+    dataset_overrides, cassie_overrides = split_cassie_overrides(args)
     store, classifier = dataset_classifier(args, overrides=dataset_overrides)
     only = tuple(s for s in args.only.split(",") if s) if args.only else ()
     scores, record = cassie_networks(store, classifier, directory=Path(args.directory), radius=args.radius, only=only,
-                                     overrides=cassie_overrides, scheduler=_scheduler(args))
+                                     overrides=cassie_overrides, scheduler=scheduler_from_args(args))
     per_item: dict[str, float] = {}
     for (item, _), s in compute_seconds(store, record).items():
         per_item[item] = per_item.get(item, 0.0) + s

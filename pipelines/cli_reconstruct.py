@@ -17,14 +17,14 @@ from typing import Any
 
 import numpy as np
 
+from s2s_graph.cli import scheduler_from_args
 from s2s_graph.errors import InputError, ParameterError, S2SError, close_matches
 from s2s_graph.executor import run
 from s2s_graph.pipeline import Job
-from s2s_graph.records import failure_lines
 from s2s_graph.store import Store
 
-from .cli_dataset import DEFAULT_NAME, _overrides, _scheduler, _store, _variant
 from .cli_import import FORMATS
+from .dataset_variants import DEFAULT_NAME, run_variant_targets
 from .runtimes import PAPER_STAGES, compute_seconds, stage_seconds
 
 #: Overrides as parsed from ``--set`` / ``--params``: {node: {param: value}}.
@@ -266,7 +266,7 @@ def cmd_reconstruct(args: argparse.Namespace) -> int:
     started = time.perf_counter()
     store, classifier = dataset_classifier(args, progress=not args.json, overrides=theirs)
     overrides = {**ours, "items": {"files": [str(source)], "classifier": classifier}}
-    record = run(job, store, overrides, scheduler=_scheduler(args), progress=not args.json,
+    record = run(job, store, overrides, scheduler=scheduler_from_args(args), progress=not args.json,
                  bar=False if args.quiet else None)
     (item,) = record["items"]
     imported = next(e for e in record["executions"] if e["node"] == "import_sketch")
@@ -300,28 +300,6 @@ def cmd_reconstruct(args: argparse.Namespace) -> int:
 
 
 # --------------------------------------------------------------------------- dataset sketches
-def _dataset_run(args: argparse.Namespace, overrides: Overrides, targets: tuple[str, ...], *,
-                 strict: bool) -> tuple[Store, dict]:
-    """The dataset variant's job (cached) up to *targets* (everything when empty)."""
-    from .dataset import dataset_job
-
-    store = _store(args)
-    merged = _overrides(_variant(store, args.dataset))
-    for node_name, params in overrides.items():
-        merged.setdefault(node_name, {}).update(params)
-    record = run(dataset_job(), store, merged, scheduler=_scheduler(args), progress=not args.json,
-                 bar=False if args.quiet else None, targets=targets)
-    failed = [e for e in record["executions"] if e["status"] == "failed"]
-    if failed and strict:
-        raise S2SError(f"{len(failed)} executions failed, first {failed[0]['item']}/{failed[0]['node']}: "
-                       f"{failed[0]['error']}")
-    from s2s_graph.cli import _Refs
-
-    for line in failure_lines(_Refs(record["executions"])):
-        print(line, file=sys.stderr)
-    return store, record
-
-
 def table_targets(targets: tuple[str, ...], only: list[str]) -> tuple[str, ...]:
     """*targets* with the dataset-wide scores replaced by the per-sketch evaluations of *only*."""
     kept = tuple(t for t in targets if t not in DATASET_WIDE_TARGETS)
@@ -340,7 +318,8 @@ def reconstruct_sketches(args: argparse.Namespace, dataset_targets: tuple[str, .
     wanted = list(only)
     if wanted and set(dataset_targets) >= set(TABLE_TARGETS):
         dataset_targets = table_targets(dataset_targets, wanted)
-    store, record = _dataset_run(args, theirs, dataset_targets or (), strict=strict)
+    store, record = run_variant_targets(args, dataset_targets or (), progress=not args.json, overrides=theirs,
+                                        strict=strict, echo=True)
     sketches = {e["item"]: e["outputs"]["sketch"] for e in record["executions"]
                 if e["node"] == "simulate_sketch" and e["outputs"]}
     classifier = _hash(record, "*", "classifier")
@@ -352,7 +331,7 @@ def reconstruct_sketches(args: argparse.Namespace, dataset_targets: tuple[str, .
                        f"{close_matches(unknown[0], record['items'])}")
     chosen = {i: sketches[i] for i in record["items"] if i in sketches and (not wanted or i in wanted)}
     overrides = {**ours, "items": {"sketches": chosen, "classifier": classifier}}
-    recon = run(job, store, overrides, scheduler=_scheduler(args), progress=not args.json,
+    recon = run(job, store, overrides, scheduler=scheduler_from_args(args), progress=not args.json,
                 bar=False if args.quiet else None, targets=targets)
     return store, record, recon
 

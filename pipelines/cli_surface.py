@@ -6,7 +6,7 @@ import json
 from collections.abc import Callable
 from typing import Any
 
-from .cli_dataset import DEFAULT_NAME, _artifact
+from .dataset_variants import DEFAULT_NAME, run_variant_targets, stored_artifact
 from .runtimes import timed
 
 #: Stage (iv) of the paper's runtime table as built here: Scribble clustering, cycle discovery, triangulation.
@@ -31,15 +31,13 @@ def _stage_iv(sketch: Any, types: Any, shape: Any, network: Any) -> dict[str, fl
 
 def bench_surface(args: argparse.Namespace) -> dict[str, Any]:
     """Stage (iv) timed in-process on P09_04 and on every sketch, inputs from the store (built if missing)."""
-    from .cli_classifier import _run_targets
-
     args.dataset, args.sets, args.params = DEFAULT_NAME, [], None
-    store, record = _run_targets(args, ("curve_network", "stroke_types"), progress=False)
+    store, record = run_variant_targets(args, ("curve_network", "stroke_types"), progress=False)
     ids = sorted({e["item"] for e in record["executions"] if e["node"] == "recover_topology"})
-    _stage_iv(*(_artifact(store, record, ids[0], n) for n in ("sketch", "stroke_types", "shape_strokes", "curve_network")))
+    _stage_iv(*(stored_artifact(store, record, ids[0], n) for n in ("sketch", "stroke_types", "shape_strokes", "curve_network")))
     per_sketch = {}
     for item in ids:  # the first call above paid the imports (open3d ~0.8 s)
-        inputs = [_artifact(store, record, item, n) for n in ("sketch", "stroke_types", "shape_strokes", "curve_network")]
+        inputs = [stored_artifact(store, record, item, n) for n in ("sketch", "stroke_types", "shape_strokes", "curve_network")]
         per_sketch[item] = _stage_iv(*inputs)
     p09 = per_sketch["P09_04"]
     total = {k: sum(s[k] for s in per_sketch.values()) for k in p09}
@@ -69,10 +67,8 @@ def _row_cells(row: dict[str, Any], keys: tuple[str, ...], suffix: str = "") -> 
 
 def cmd_report(args: argparse.Namespace) -> int:
     """Dataset means, the two comparisons and per-sketch rows of the surface scores."""
-    from .cli_classifier import _run_targets
-
-    store, record = _run_targets(args, ("surface_scores",), progress=not args.json)
-    scores = _artifact(store, record, "*", "surface_scores")
+    store, record = run_variant_targets(args, ("surface_scores",), progress=not args.json)
+    scores = stored_artifact(store, record, "*", "surface_scores")
     if args.json:
         print(json.dumps(scores, indent=2))
         return 0
@@ -102,11 +98,9 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 def cmd_baselines(args: argparse.Namespace) -> int:
     """Our surface beside the point-cloud baselines: dataset means of Chamfer and F-score at 1 %."""
-    from .cli_classifier import _run_targets
-
-    store, record = _run_targets(args, ("surface_scores", "baseline_scores"), progress=not args.json)
-    ours = _artifact(store, record, "*", "surface_scores")
-    baselines = _artifact(store, record, "*", "baseline_scores")
+    store, record = run_variant_targets(args, ("surface_scores", "baseline_scores"), progress=not args.json)
+    ours = stored_artifact(store, record, "*", "surface_scores")
+    baselines = stored_artifact(store, record, "*", "baseline_scores")
     rows = [("Scribble-guided (ours)", ours["chamfer"], ours["fscore_1pct"], ours["n_empty"]),
             ("global cycles (ours, no Scribbles)", ours["chamfer_global"], ours["fscore_1pct_global"], ours["n_empty_global"])]
     rows += [(name.replace("_", " "), b["chamfer"], b["fscore_1pct"], b["n_empty"])

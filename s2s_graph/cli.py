@@ -13,7 +13,7 @@ from .errors import S2SError
 from .executor import Scheduler, run
 from .gc import TMP_GRACE_S
 from .params import declared, overrides_from, resolve
-from .records import failure_lines
+from .records import record_failure_lines
 from .store import VERIFY_MODES, Store
 
 DEFAULT_STORE = ".s2s"
@@ -45,7 +45,7 @@ def _common(p: argparse.ArgumentParser, *, pipeline: bool = True) -> None:
     p.add_argument("--quiet", action="store_true", help="plain log lines instead of a progress bar")
 
 
-def _storage_options(args: argparse.Namespace) -> dict[str, Any]:
+def storage_options(args: argparse.Namespace) -> dict[str, Any]:
     """``--storage-option K=V`` as fsspec keyword arguments: ``anon=false`` is False, not the string."""
     options: dict[str, Any] = {}
     for text in args.storage_option:
@@ -59,11 +59,13 @@ def _storage_options(args: argparse.Namespace) -> dict[str, Any]:
     return options
 
 
-def _store(args: argparse.Namespace) -> Store:
-    return Store(args.store, _storage_options(args), verify=args.verify)
+def store_from_args(args: argparse.Namespace) -> Store:
+    """The artifact store of ``--store``, ``--storage-option`` and ``--verify``."""
+    return Store(args.store, storage_options(args), verify=args.verify)
 
 
-def _scheduler(args: argparse.Namespace) -> Scheduler:
+def scheduler_from_args(args: argparse.Namespace) -> Scheduler:
+    """The scheduler of ``--scheduler``, ``--cluster``, ``--address`` and ``--workers``."""
     return Scheduler.from_options(args.scheduler, args.cluster, args.address, args.workers)
 
 
@@ -74,12 +76,11 @@ def _print_summary(summary: dict[str, Any], run_id: str, stream: Any = sys.stder
 
 def cmd_run(args: argparse.Namespace) -> int:
     job = _job(args.pipeline)
-    record = run(job, _store(args), overrides_from(args.sets, args.params), scheduler=_scheduler(args),
+    record = run(job, store_from_args(args), overrides_from(args.sets, args.params), scheduler=scheduler_from_args(args),
                  progress=not args.json or sys.stderr.isatty(), bar=False if args.quiet else None,
                  targets=getattr(args, "targets", None) or (), lease_s=getattr(args, "lease_s", LEASE_S))
     summary = record["summary"]
-    refs_lines = failure_lines(_Refs(record["executions"]))
-    for line in refs_lines:
+    for line in record_failure_lines(record):
         print(line, file=sys.stderr)
     _print_summary(summary, record["run_id"])
     if args.json:
@@ -87,17 +88,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     return 1 if summary["failed"] else 0
 
 
-class _Refs(list):
-    """Execution entries of a run record, shaped like Refs for :func:`failure_lines`."""
-
-    def __init__(self, entries: list[dict[str, Any]]) -> None:
-        super().__init__(argparse.Namespace(**e) for e in entries)
-
-
 def cmd_plan(args: argparse.Namespace) -> int:
     from .plan import plan
 
-    result = plan(_job(args.pipeline), _store(args), overrides_from(args.sets, args.params))
+    result = plan(_job(args.pipeline), store_from_args(args), overrides_from(args.sets, args.params))
     if args.json:
         print(json.dumps(result, indent=2))
         return 0
@@ -114,7 +108,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from .sweep import plot_sweep, select_metrics, sweep
 
     job = _job(args.pipeline)
-    rows = sweep(job, _store(args), args.sets, overrides_from((), args.params), scheduler=_scheduler(args),
+    rows = sweep(job, store_from_args(args), args.sets, overrides_from((), args.params), scheduler=scheduler_from_args(args),
                  progress=not args.json, targets=tuple(args.targets))
     metric_names = select_metrics(rows, args.metrics)
     if args.plot:
@@ -141,7 +135,7 @@ def _fmt(value: Any) -> str:
 def cmd_gc(args: argparse.Namespace) -> int:
     from .gc import collect
 
-    freed = collect(_store(args), keep_runs=args.keep_runs, dry_run=args.dry_run)
+    freed = collect(store_from_args(args), keep_runs=args.keep_runs, dry_run=args.dry_run)
     if args.json:
         print(json.dumps(freed, indent=2))
     else:
@@ -154,7 +148,7 @@ def cmd_gc(args: argparse.Namespace) -> int:
 def cmd_verify(args: argparse.Namespace) -> int:
     from .verify import verify
 
-    report = verify(_store(args), repair=args.repair, grace_s=args.grace_s)
+    report = verify(store_from_args(args), repair=args.repair, grace_s=args.grace_s)
     if args.json:
         print(json.dumps(report, indent=2))
     else:
@@ -171,7 +165,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
 
 
 def cmd_runs(args: argparse.Namespace) -> int:
-    store = _store(args)
+    store = store_from_args(args)
     rows = []
     for run_id in store.run_ids():
         record = store.read_run(run_id) or {}
@@ -228,7 +222,7 @@ def cmd_pipelines(args: argparse.Namespace) -> int:
 def _bench_engine(args: argparse.Namespace) -> dict[str, Any]:
     from .bench import bench_engine
 
-    return bench_engine(_job("engine-bench"), scheduler=_scheduler(args))
+    return bench_engine(_job("engine-bench"), scheduler=scheduler_from_args(args))
 
 
 #: Benchmarks by name: each takes the parsed arguments and returns measured figures.

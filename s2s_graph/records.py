@@ -61,6 +61,12 @@ def failure_lines(refs: Iterable[Ref]) -> list[str]:
     return lines
 
 
+def record_failure_lines(record: Mapping[str, Any]) -> list[str]:
+    """:func:`failure_lines` of a run record's execution entries (as ``run`` returns them)."""
+    return failure_lines(Ref(exec_id=f"{e['item']}/{e['node']}", item=e["item"], node=e["node"], status=e["status"], error=e.get("error"),
+                             warnings=tuple(e.get("warnings", ()))) for e in record["executions"])
+
+
 def output_hash(record: Mapping[str, Any], item: str, name: str) -> str | None:
     """Content hash of output *name* of *item* in run *record* (None when the run did not make it)."""
     return next((e["outputs"][name] for e in record["executions"] if e["item"] == item and name in e["outputs"]),

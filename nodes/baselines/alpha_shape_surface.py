@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .baseline_surface import BaselineSurface, _checked_cloud, _surface_from_arrays
+from .baseline_surface import BaselineSurface, checked_cloud, surface_from_arrays
 from .stroke_point_cloud import StrokePointCloud
 
 
@@ -48,7 +48,7 @@ def alpha_shape_surface(cloud: StrokePointCloud, *, alpha: float = 0.05) -> Base
     if isinstance(alpha, bool) or not isinstance(alpha, (int, float, np.integer, np.floating)) \
             or not (np.isfinite(alpha) and alpha > 0):
         raise ValueError(f"expected a finite alpha > 0 (× the bounding-box diagonal), got {alpha!r}")
-    n = _checked_cloud(cloud, "alpha_shape_surface")
+    n = checked_cloud(cloud, "alpha_shape_surface")
     points = np.ascontiguousarray(cloud.points, np.float64)
     diagonal = float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
     absolute = float(alpha) * diagonal
@@ -65,9 +65,9 @@ def alpha_shape_surface(cloud: StrokePointCloud, *, alpha: float = 0.05) -> Base
         if "QH" not in str(exc):  # not qhull's refusal of degenerate input
             raise
         reason = str(exc).strip().splitlines()[0][:200]
-        return _surface_from_arrays(np.zeros((0, 3)), np.zeros((0, 3), np.int64), "alpha_shape", n,
+        return surface_from_arrays(np.zeros((0, 3)), np.zeros((0, 3), np.int64), "alpha_shape", n,
                                     f"{note}; no triangle: qhull cannot tetrahedralize the points ({reason})")
     triangles = np.asarray(mesh.triangles, np.int64)
     if not len(triangles):
         note += "; no triangle: no tetrahedron has a circumradius within alpha"
-    return _surface_from_arrays(np.asarray(mesh.vertices, np.float64), triangles, "alpha_shape", n, note)
+    return surface_from_arrays(np.asarray(mesh.vertices, np.float64), triangles, "alpha_shape", n, note)

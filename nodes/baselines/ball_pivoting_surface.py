@@ -25,9 +25,9 @@ from scipy.spatial import cKDTree
 from .baseline_surface import (
     BaselineSurface,
     _check_normal_parameters,
-    _checked_cloud,
+    checked_cloud,
     _open3d_cloud,
-    _surface_from_arrays,
+    surface_from_arrays,
 )
 from .stroke_point_cloud import StrokePointCloud
 
@@ -73,7 +73,7 @@ def ball_pivoting_surface(
         raise ValueError(f"expected radii as a non-empty tuple of positive, finite, strictly increasing "
                          f"numbers, got {radii!r}")
     _check_normal_parameters(normals, knn)
-    n = _checked_cloud(cloud, "ball_pivoting_surface")
+    n = checked_cloud(cloud, "ball_pivoting_surface")
     points = np.asarray(cloud.points, np.float64)
     gap, _ = cKDTree(points).query(points, k=2)
     spacing = float(gap[:, 1].mean())
@@ -93,4 +93,4 @@ def ball_pivoting_surface(
             f"{[float(f'{r:.6g}') for r in absolute]} m")
     if not len(triangles):
         note += "; no triangle: no ball touched three points with none inside"
-    return _surface_from_arrays(np.asarray(mesh.vertices, np.float64), triangles, "ball_pivoting", n, note)
+    return surface_from_arrays(np.asarray(mesh.vertices, np.float64), triangles, "ball_pivoting", n, note)

@@ -64,7 +64,7 @@ class BaselineSurface:
         return float(0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1).sum())
 
 
-def _checked_cloud(cloud: StrokePointCloud, method: str) -> int:
+def checked_cloud(cloud: StrokePointCloud, method: str) -> int:
     """Number of points of *cloud*; ``ValueError`` when a reconstruction cannot start from it."""
     n = len(cloud.points)
     if n < MIN_POINTS:
@@ -121,7 +121,7 @@ def _least_variance_axis(points: np.ndarray) -> np.ndarray:
     return axis if axis[np.argmax(np.abs(axis))] > 0 else -axis
 
 
-def _surface_from_arrays(vertices: np.ndarray, triangles: np.ndarray, method: str, n_points: int,
+def surface_from_arrays(vertices: np.ndarray, triangles: np.ndarray, method: str, n_points: int,
                         note: str) -> BaselineSurface:
     """A ``BaselineSurface`` of the triangles, keeping only the vertices they use (order kept)."""
     vertices = np.asarray(vertices, np.float64).reshape(-1, 3)

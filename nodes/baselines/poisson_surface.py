@@ -26,9 +26,9 @@ import numpy as np
 from .baseline_surface import (
     BaselineSurface,
     _check_normal_parameters,
-    _checked_cloud,
+    checked_cloud,
     _open3d_cloud,
-    _surface_from_arrays,
+    surface_from_arrays,
 )
 from .stroke_point_cloud import StrokePointCloud
 
@@ -75,7 +75,7 @@ def poisson_surface(
             or not 0 <= density_quantile < 1:
         raise ValueError(f"expected density_quantile in [0, 1), got {density_quantile!r}")
     _check_normal_parameters(normals, knn)
-    n = _checked_cloud(cloud, "poisson_surface")
+    n = checked_cloud(cloud, "poisson_surface")
 
     import open3d as o3d  # imported here: it takes ~0.8 s, which every CLI start would pay
 
@@ -94,4 +94,4 @@ def poisson_surface(
                  f"{int((~keep).sum())} of {len(density)} vertices removed")
     if not len(triangles):
         note += "; no triangle left"
-    return _surface_from_arrays(vertices, triangles, "poisson", n, note)
+    return surface_from_arrays(vertices, triangles, "poisson", n, note)

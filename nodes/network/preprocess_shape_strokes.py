@@ -64,7 +64,7 @@ is not published in detail; the choices below are ours (each also stated where i
   samples must be beside another stroke so: otherwise (curves each drawn once, or no two
   Shape strokes beside each other) the inkWidth is kept. So is the width of a sketch whose
   source records none (``present["inkWidth"]`` False): the importers already derived it from
-  the strokes' own spacing (:mod:`nodes.sketch._defaults`), and raising it again would count
+  the strokes' own spacing (:mod:`nodes.sketch.importer_rules`), and raising it again would count
   the imprecision twice.
 
 Every step is vectorised over all Shape vertices of the sketch except the spline fit and its
@@ -79,7 +79,7 @@ import numpy as np
 from scipy.interpolate import BSpline, splprep
 
 from nodes.classify.stroke_types import StrokeTypes
-from nodes.sketch._checks import checked_strokes
+from nodes.sketch.checked_strokes import checked_strokes
 from nodes.sketch.stroke_spacing import stroke_spacing
 from nodes.sketch.model import SHAPE, Sketch
 from nodes.tolerance import ZERO_LENGTH

@@ -6,7 +6,7 @@ from typing import Any
 
 from s2s_graph.errors import InputError, close_matches
 
-from ._defaults import _describe, _json_loads
+from .importer_rules import describe, json_loads
 from .model import Sketch
 from .read_cassie_history import read_cassie_history
 from .read_curves import read_curves
@@ -47,7 +47,7 @@ def import_sketch(
     skip_invalid_strokes : bool
         Drop invalid strokes and list them in ``meta["skipped_strokes"]`` instead of raising.
     width_rule : {"spacing", "diagonal"}
-        How the width is chosen without *default_width* (:mod:`nodes.sketch._defaults`):
+        How the width is chosen without *default_width* (:mod:`nodes.sketch.importer_rules`):
         ``spacing`` from the median distance between nearby strokes (over-sketched strokes lie
         within 1.5 inkWidths of each other), ``diagonal`` ``clip(0.01 * d, 0.01, 1.0)`` metres.
 
@@ -80,7 +80,7 @@ def _detect(data: bytes, name: str) -> str:
     if suffix in _SUFFIXES:
         return _SUFFIXES[suffix]
     try:
-        document: Any = _json_loads(data)
+        document: Any = json_loads(data)
     except (UnicodeDecodeError, ValueError) as exc:
         raise InputError(f"expected {_EXPECTED}, got content that is not JSON ({exc})", file=name or None) from exc
     if isinstance(document, dict) and document.get("format") == _FORMAT:
@@ -90,7 +90,7 @@ def _detect(data: bytes, name: str) -> str:
     ):
         return "cassie"
     if isinstance(document, dict):
-        got = f"a JSON object with \"format\": {_describe(document['format'])}" if "format" in document else (
+        got = f"a JSON object with \"format\": {describe(document['format'])}" if "format" in document else (
             f"a JSON object with keys {sorted(document)[:6]}")
     elif isinstance(document, list):
         got = "a JSON list that is not of CASSIE strokes with \"input_samples\""

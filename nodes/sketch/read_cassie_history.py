@@ -5,7 +5,7 @@ from typing import Any
 
 from s2s_graph.errors import InputError
 
-from ._defaults import _describe, _json_loads, _polyline_sketch, _Stroke
+from .importer_rules import describe, json_loads, polyline_sketch, PolylineStroke
 from .model import Sketch
 
 _INT64 = (-(2**63), 2**63 - 1)
@@ -39,7 +39,7 @@ def read_cassie_history(
         non-finite or non-numeric values, missing keys) and list them in ``meta["skipped_strokes"]`` as
         ``{"index", "id", "reason"}`` (index in the file's list) instead of raising.
     width_rule : {"spacing", "diagonal"}
-        How the width is chosen without *default_width* (:mod:`nodes.sketch._defaults`):
+        How the width is chosen without *default_width* (:mod:`nodes.sketch.importer_rules`):
         ``spacing`` from the median distance between nearby strokes (over-sketched strokes lie
         within 1.5 inkWidths of each other), ``diagonal`` ``clip(0.01 * d, 0.01, 1.0)`` metres.
 
@@ -60,13 +60,13 @@ def read_cassie_history(
         stroke left, duplicate stroke ids; the message names the file, stroke and field.
     """
     try:
-        document = _json_loads(data)
+        document = json_loads(data)
     except (UnicodeDecodeError, ValueError) as exc:
         raise InputError(f"expected a CASSIE sketch history (JSON), got invalid JSON: {exc}", file=name or None) from exc
     if not isinstance(document, list):
         raise InputError(f"expected a JSON list of CASSIE strokes, got {type(document).__name__}", file=name or None)
     strokes = [_parse(index, item, name=name) for index, item in enumerate(document)]
-    return _polyline_sketch(
+    return polyline_sketch(
         [s for s in strokes if s is not None],
         name=name,
         source_format="cassie-history",
@@ -82,39 +82,39 @@ def _is_number(value: Any) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
-def _parse(index: int, item: Any, *, name: str) -> _Stroke | None:
+def _parse(index: int, item: Any, *, name: str) -> PolylineStroke | None:
     """One history entry as a stroke to check, or None if it was deleted."""
     if not isinstance(item, dict):
-        return _Stroke(index, None, None, error=(None, f"expected a stroke object, got {_describe(item)}"))
+        return PolylineStroke(index, None, None, error=(None, f"expected a stroke object, got {describe(item)}"))
     stroke_id = item.get("id")
     if not isinstance(stroke_id, int) or isinstance(stroke_id, bool):
-        return _Stroke(index, None, None, error=("id", f"expected an integer id, got {_describe(stroke_id)}"))
+        return PolylineStroke(index, None, None, error=("id", f"expected an integer id, got {describe(stroke_id)}"))
     if not _INT64[0] <= stroke_id <= _INT64[1]:
-        return _Stroke(index, None, None, error=("id", f"expected an id in the int64 range, got {stroke_id}"))
+        return PolylineStroke(index, None, None, error=("id", f"expected an id in the int64 range, got {stroke_id}"))
     for key in ("input_samples", "creation_time", "deletion_time"):
         if key not in item:
-            return _Stroke(index, stroke_id, None, error=(key, f"expected key {key!r}, got keys {sorted(item)}"))
+            return PolylineStroke(index, stroke_id, None, error=(key, f"expected key {key!r}, got keys {sorted(item)}"))
     deletion = item["deletion_time"]
     if deletion is not None and not _is_number(deletion):
-        return _Stroke(index, stroke_id, None,
-                       error=("deletion_time", f"expected a number or null, got {_describe(deletion)}"))
+        return PolylineStroke(index, stroke_id, None,
+                       error=("deletion_time", f"expected a number or null, got {describe(deletion)}"))
     if deletion is not None:
         return None
     created = item["creation_time"]
     if not _is_number(created):
-        return _Stroke(index, stroke_id, None,
-                       error=("creation_time", f"expected a number, got {_describe(created)}"))
+        return PolylineStroke(index, stroke_id, None,
+                       error=("creation_time", f"expected a number, got {describe(created)}"))
     samples = item["input_samples"]
     if not isinstance(samples, list):
-        return _Stroke(index, stroke_id, None,
-                       error=("input_samples", f"expected a list of [x, y, z], got {_describe(samples)}"))
+        return PolylineStroke(index, stroke_id, None,
+                       error=("input_samples", f"expected a list of [x, y, z], got {describe(samples)}"))
     for k, sample in enumerate(samples):
         if not (isinstance(sample, list) and len(sample) == 3 and all(_is_number(c) for c in sample)):
-            message = f"expected [x, y, z] numbers at sample {k}, got {_describe(sample)}"
-            return _Stroke(index, stroke_id, None, error=("input_samples", message))
+            message = f"expected [x, y, z] numbers at sample {k}, got {describe(sample)}"
+            return PolylineStroke(index, stroke_id, None, error=("input_samples", message))
     try:
         created = float(created)
     except OverflowError:
-        return _Stroke(index, stroke_id, None,
-                       error=("creation_time", f"expected a float64, got {_describe(created)}"))
-    return _Stroke(index, stroke_id, samples, creation_time=created)
+        return PolylineStroke(index, stroke_id, None,
+                       error=("creation_time", f"expected a float64, got {describe(created)}"))
+    return PolylineStroke(index, stroke_id, samples, creation_time=created)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from s2s_graph.errors import InputError
 
-from ._defaults import _describe, _polyline_sketch, _Stroke
+from .importer_rules import describe, polyline_sketch, PolylineStroke
 from .model import Sketch
 
 
@@ -35,7 +35,7 @@ def read_curves(
         list them in ``meta["skipped_strokes"]`` as ``{"index", "id", "reason"}`` instead of
         raising.
     width_rule : {"spacing", "diagonal"}
-        How the width is chosen without *default_width* (:mod:`nodes.sketch._defaults`):
+        How the width is chosen without *default_width* (:mod:`nodes.sketch.importer_rules`):
         ``spacing`` from the median distance between nearby strokes (over-sketched strokes lie
         within 1.5 inkWidths of each other), ``diagonal`` ``clip(0.01 * d, 0.01, 1.0)`` metres.
 
@@ -67,11 +67,11 @@ def read_curves(
             blocks.append((number, line.split()))
             rows.append([])
         elif not blocks:
-            raise InputError(f"expected a 'v N' header on line {number}, got {_describe(line)}", file=name or None)
+            raise InputError(f"expected a 'v N' header on line {number}, got {describe(line)}", file=name or None)
         else:
             rows[-1].append((number, line))
     strokes = [_block(index, header, body) for index, (header, body) in enumerate(zip(blocks, rows))]
-    return _polyline_sketch(
+    return polyline_sketch(
         strokes,
         name=name,
         source_format="cassie-curves",
@@ -81,15 +81,15 @@ def read_curves(
     )
 
 
-def _block(index: int, header: tuple[int, list[str]], body: list[tuple[int, str]]) -> _Stroke:
+def _block(index: int, header: tuple[int, list[str]], body: list[tuple[int, str]]) -> PolylineStroke:
     """Stroke *index* from its ``v N`` header and the lines that follow it."""
     number, fields = header
     if len(fields) != 2 or not (fields[1].isascii() and fields[1].isdigit()):  # str.isdigit() accepts '²'
-        return _Stroke(index, index, None, error=(
-            "v", f"expected 'v N' with N a vertex count on line {number}, got {_describe(' '.join(fields))}"))
+        return PolylineStroke(index, index, None, error=(
+            "v", f"expected 'v N' with N a vertex count on line {number}, got {describe(' '.join(fields))}"))
     expected = int(fields[1])
     if len(body) != expected:
-        return _Stroke(index, index, None,
+        return PolylineStroke(index, index, None,
                        error=("v", f"expected {expected} vertex lines after 'v {expected}' on line {number}, "
                                    f"got {len(body)}"))
     points = []
@@ -100,8 +100,8 @@ def _block(index: int, header: tuple[int, list[str]], body: list[tuple[int, str]
         except ValueError:
             point = []
         if len(point) != 3:
-            return _Stroke(index, index, None,
+            return PolylineStroke(index, index, None,
                            error=("position", f"expected 'x y z' (three numbers) on line {line_number}, "
-                                              f"got {_describe(line)}"))
+                                              f"got {describe(line)}"))
         points.append(point)
-    return _Stroke(index, index, points)
+    return PolylineStroke(index, index, points)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from s2s_graph.errors import InputError
 
-from ._defaults import _describe, _polyline_sketch, _Stroke
+from .importer_rules import describe, polyline_sketch, PolylineStroke
 from .model import Sketch
 
 
@@ -37,7 +37,7 @@ def read_obj_polylines(
         not an integer or out of range, non-finite coordinates or beyond 1e9 m) and list them in
         ``meta["skipped_strokes"]`` as ``{"index", "id", "reason"}`` instead of raising.
     width_rule : {"spacing", "diagonal"}
-        How the width is chosen without *default_width* (:mod:`nodes.sketch._defaults`):
+        How the width is chosen without *default_width* (:mod:`nodes.sketch.importer_rules`):
         ``spacing`` from the median distance between nearby strokes (over-sketched strokes lie
         within 1.5 inkWidths of each other), ``diagonal`` ``clip(0.01 * d, 0.01, 1.0)`` metres.
 
@@ -72,7 +72,7 @@ def read_obj_polylines(
         elif keyword == "f":
             raise InputError(f"expected polylines (l), got faces (f) on line {number}", file=name or None, field="f")
     strokes = [_element(index, *element, vertices) for index, element in enumerate(elements)]
-    return _polyline_sketch(
+    return polyline_sketch(
         strokes,
         name=name,
         source_format="obj-polylines",
@@ -89,12 +89,12 @@ def _vertex(fields: list[str], number: int, *, name: str) -> list[float]:
     except ValueError:
         values = []
     if len(values) < 3:
-        raise InputError(f"expected 'v x y z' on line {number}, got {_describe(' '.join(fields))}", file=name or None,
+        raise InputError(f"expected 'v x y z' on line {number}, got {describe(' '.join(fields))}", file=name or None,
                          field="v")
     return values[:3]
 
 
-def _element(index: int, number: int, defined: int, tokens: list[str], vertices: list[list[float]]) -> _Stroke:
+def _element(index: int, number: int, defined: int, tokens: list[str], vertices: list[list[float]]) -> PolylineStroke:
     """Stroke *index* from the index tokens of the ``l`` element on line *number*."""
     points = []
     for token in tokens:
@@ -102,11 +102,11 @@ def _element(index: int, number: int, defined: int, tokens: list[str], vertices:
         try:
             i = int(text)
         except ValueError:
-            return _Stroke(index, index, None,
-                           error=("l", f"expected integer vertex indices on line {number}, got {_describe(token)}"))
+            return PolylineStroke(index, index, None,
+                           error=("l", f"expected integer vertex indices on line {number}, got {describe(token)}"))
         resolved = i - 1 if i > 0 else defined + i  # 1-based, or relative to the vertices defined so far
         if i == 0 or not 0 <= resolved < (len(vertices) if i > 0 else defined):
-            return _Stroke(index, index, None, error=(
+            return PolylineStroke(index, index, None, error=(
                 "l", f"expected vertex indices in 1..{len(vertices)} or -{defined}..-1 on line {number}, got {i}"))
         points.append(vertices[resolved])
-    return _Stroke(index, index, points)
+    return PolylineStroke(index, index, points)

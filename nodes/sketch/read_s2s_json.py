@@ -16,7 +16,7 @@ from s2s_graph.artifacts import Ragged
 from s2s_graph.errors import InputError
 
 from ..tolerance import UNIT_NORM, ZERO_LENGTH
-from ._defaults import _OPTIONAL_FIELDS, MAX_COORDINATE, _check_kept, _check_span, _describe, _json_loads, _triage, _width_default
+from .importer_rules import OPTIONAL_FIELDS, MAX_COORDINATE, check_kept, check_span, describe, json_loads, triage_strokes, resolve_default_width
 from .model import BRUSHES, CANVAS_TYPES, INK_WIDTH_RANGE, STROKE_FIELDS, VERTEX_FIELDS, GroundTruth, Sketch
 
 _FORMAT = "s2s sketch v1"
@@ -105,13 +105,13 @@ def read_s2s_json(
     for what a schema cannot say: no NaN or infinite number anywhere (``NaN``/``Infinity``
     literals are rejected), no string that is not valid Unicode (lone surrogates), no value
     nested deeper than 64 levels, coordinates within ±1e9 m
-    (:data:`~nodes.sketch._defaults.MAX_COORDINATE`), the per-vertex arrays of a stroke as long
+    (:data:`~nodes.sketch.importer_rules.MAX_COORDINATE`), the per-vertex arrays of a stroke as long
     as its ``position``, every optional field on all strokes or none, ``cameraViewRotation`` a
     unit quaternion (within :data:`~nodes.tolerance.UNIT_NORM`), ``canvasTransform`` invertible
     (finite determinant of its 3 × 3 part above :data:`~nodes.tolerance.ZERO_LENGTH`), unique
     stroke ids, a ``present`` table (if written) that agrees with the strokes, ground-truth ids
     in range, and a sketch spanning at most 1e4 × its thinnest inkWidth
-    (:data:`~nodes.sketch._defaults.MAX_SPAN_WIDTHS`). Nothing partial is returned: either every
+    (:data:`~nodes.sketch.importer_rules.MAX_SPAN_WIDTHS`). Nothing partial is returned: either every
     check passes or :class:`InputError` is raised.
 
     Parameters
@@ -131,7 +131,7 @@ def read_s2s_json(
         ``{"index", "id", "reason"}`` instead of raising for the first one. Problems of the
         whole file (mixed presence, duplicate ids, bad ground truth) still raise.
     width_rule : {"spacing", "diagonal"}
-        How the width is chosen without *default_width* (:mod:`nodes.sketch._defaults`):
+        How the width is chosen without *default_width* (:mod:`nodes.sketch.importer_rules`):
         ``spacing`` from the median distance between nearby strokes (over-sketched strokes lie
         within 1.5 inkWidths of each other), ``diagonal`` ``clip(0.01 * d, 0.01, 1.0)`` metres.
 
@@ -166,10 +166,10 @@ def read_s2s_json(
         if index not in problems and (problem := _stroke_problem(stroke)) is not None:
             problems[index] = problem
     ids = {i: _id_of(s) for i, s in enumerate(strokes)}
-    skipped = _triage([(i, *p) for i, p in problems.items()], ids, name=name,
+    skipped = triage_strokes([(i, *p) for i, p in problems.items()], ids, name=name,
                       skip_invalid_strokes=skip_invalid_strokes)
     kept = [i for i in range(len(strokes)) if i not in problems]
-    _check_kept(kept, [strokes[i]["id"] for i in kept], skipped, name=name)
+    check_kept(kept, [strokes[i]["id"] for i in kept], skipped, name=name)
     present = _presence([strokes[i] for i in kept], kept, document.get("present", {}), name=name)
     return _build(document, kept, present, name=name, default_width=default_width, width_rule=width_rule,
                   skipped=skipped if skip_invalid_strokes else None)
@@ -234,7 +234,7 @@ def _parse(data: bytes, *, name: str) -> dict[str, Any]:
         return result
 
     try:
-        document = _json_loads(data, object_pairs_hook=no_duplicates)
+        document = json_loads(data, object_pairs_hook=no_duplicates)
     except (UnicodeDecodeError, ValueError) as exc:
         raise InputError(f"expected a JSON document, got invalid JSON: {exc}", file=name or None) from exc
     if not isinstance(document, dict):
@@ -298,20 +298,20 @@ def _explain(path: tuple[Any, ...], kind: str, value: Any, instance: Any,
         return (*path, extra[0]), f"expected only the fields {sorted(known)}{where}, got unknown {extra}"
     if kind == "type":
         got = "a boolean" if isinstance(instance, bool) else type(instance).__name__
-        return path, f"expected {value}{where}, got {got} {_describe(instance)}"
+        return path, f"expected {value}{where}, got {got} {describe(instance)}"
     if kind in ("minItems", "maxItems"):
         bound = "at least" if kind == "minItems" else "at most"
         return path, f"expected {bound} {value} items{where}, got {len(instance)}"
     if kind in ("enum", "const"):
         options = value if kind == "enum" else [value]
-        return path, f"expected one of {options}{where}, got {_describe(instance)}"
+        return path, f"expected one of {options}{where}, got {describe(instance)}"
     if kind in ("minimum", "maximum"):
         bound = ">=" if kind == "minimum" else "<="
-        return path, f"expected a value {bound} {value}{where}, got {_describe(instance)}"
+        return path, f"expected a value {bound} {value}{where}, got {describe(instance)}"
     if kind == "minLength":
-        return path, f"expected a non-empty string{where}, got {_describe(instance)}"
-    return path, f"expected {schema.get('description', 'a valid value')}{where} ({kind}: {_describe(value)}), " \
-                 f"got {_describe(instance)}"
+        return path, f"expected a non-empty string{where}, got {describe(instance)}"
+    return path, f"expected {schema.get('description', 'a valid value')}{where} ({kind}: {describe(value)}), " \
+                 f"got {describe(instance)}"
 
 
 def _non_finite(document: Any) -> list[tuple[tuple[Any, ...], str]]:
@@ -326,9 +326,9 @@ def _non_finite(document: Any) -> list[tuple[tuple[Any, ...], str]]:
         if value is _TOO_DEEP:
             problems.append((path, f"expected JSON nested at most {_MAX_DEPTH} levels deep, got deeper nesting"))
         elif isinstance(value, str):
-            problems.append((path, f"expected valid Unicode text{where}, got a lone surrogate in {_describe(value)}"))
+            problems.append((path, f"expected valid Unicode text{where}, got a lone surrogate in {describe(value)}"))
         else:
-            problems.append((path, f"expected a finite number{where}, got {_describe(value)}"))
+            problems.append((path, f"expected a finite number{where}, got {describe(value)}"))
     return problems
 
 
@@ -404,7 +404,7 @@ def _presence(strokes: list[dict[str, Any]], indices: list[int], written: dict[s
               name: str) -> dict[str, bool]:
     """Which optional fields the strokes carry (on all or none of them)."""
     present = {}
-    for field in _OPTIONAL_FIELDS:
+    for field in OPTIONAL_FIELDS:
         has = [field in (s["vertices"] if field in VERTEX_FIELDS else s) for s in strokes]
         if any(has) != all(has):
             first = next(i for i, h in zip(indices, has) if h != has[0])
@@ -454,15 +454,15 @@ def _build(document: dict[str, Any], kept: list[int], present: dict[str, bool], 
         low, high = INK_WIDTH_RANGE
         if default_width is None and recorded is not None:
             if not isinstance(recorded, (int, float)) or isinstance(recorded, bool) or not low <= recorded <= high:
-                raise InputError(f"expected a width in [{low}, {high}] m, got {_describe(recorded)}", file=name or None,
+                raise InputError(f"expected a width in [{low}, {high}] m, got {describe(recorded)}", file=name or None,
                                  field="meta.ink_width_default")
             width = float(recorded)
         else:
             offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
-            width, width_meta = _width_default(offsets, positions, default_width, name=name, width_rule=width_rule)
+            width, width_meta = resolve_default_width(offsets, positions, default_width, name=name, width_rule=width_rule)
             meta.update(width_meta)
         arrays["ink_width"] = np.full(len(strokes), width, dtype=np.float64)
-    _check_span(positions, arrays["ink_width"], name=name, sketch_id=document["id"])
+    check_span(positions, arrays["ink_width"], name=name, sketch_id=document["id"])
     if skipped is not None:
         meta["skipped_strokes"] = skipped
     ground_truth = (

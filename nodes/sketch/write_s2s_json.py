@@ -9,7 +9,7 @@ import numpy as np
 from s2s_graph.artifacts import Ragged
 from s2s_graph.errors import InputError
 
-from ._defaults import _OPTIONAL_FIELDS
+from .importer_rules import OPTIONAL_FIELDS
 from .model import BRUSHES, CANVAS_TYPES, STROKE_FIELDS, VERTEX_FIELDS, GroundTruth, Sketch
 from .read_s2s_json import _FORMAT, _GT_SPECS, read_s2s_json
 
@@ -50,7 +50,7 @@ def write_s2s_json(sketch: Sketch) -> bytes:
     """
     _check_lengths(sketch)
     meta = _meta(sketch)
-    present = {field: sketch.has(field) for field in _OPTIONAL_FIELDS}
+    present = {field: sketch.has(field) for field in OPTIONAL_FIELDS}
     header = {"format": _FORMAT, "id": sketch.sketch_id, "units": "m", "meta": meta, "present": present}
     try:
         data = _layout(sketch, header)
@@ -113,7 +113,7 @@ def _check_field(sketch: Sketch, field: str, attr: str, size: int, unit: str) ->
             stroke = int(np.searchsorted(sketch.offsets, row, side="right") - 1) if unit == "vertex" else row
             raise InputError(f"expected finite values, got {value[row].tolist()!r} in row {row}",
                              sketch=sketch.sketch_id, stroke=stroke, field=field)
-    if field in _OPTIONAL_FIELDS and field != "inkWidth" and sketch.has(field) != (value is not None):
+    if field in OPTIONAL_FIELDS and field != "inkWidth" and sketch.has(field) != (value is not None):
         raise InputError(f"expected present[{field!r}] = {value is not None} (Sketch.{attr} is "
                          f"{'set' if value is not None else 'None'}), got {sketch.has(field)}",
                          sketch=sketch.sketch_id, field=field)

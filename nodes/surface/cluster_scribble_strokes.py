@@ -9,7 +9,7 @@ from scipy.spatial import cKDTree
 from nodes.classify.stroke_types import StrokeTypes
 from nodes.network._dbscan import candidate_pairs, dbscan_clusters
 from nodes.network.preprocessed_strokes import PreprocessedStrokes
-from nodes.sketch._checks import checked_strokes
+from nodes.sketch.checked_strokes import checked_strokes
 from nodes.sketch.model import CANVAS_TYPES, SCRIBBLE, Sketch
 
 from .scribble_clusters import ScribbleClusters

@@ -6,8 +6,7 @@ import dataclasses
 
 from s2s_graph.executor import Scheduler
 from s2s_graph.pipeline import Job, Pipeline
-from s2s_graph.records import failure_lines
-from s2s_graph.graph import Ref
+from s2s_graph.records import record_failure_lines
 from tests.conftest import run_quiet
 from tests.engine.helpers import by_node, nodes_with, outputs, statuses
 
@@ -80,8 +79,7 @@ def test_one_failing_item_leaves_the_others_complete(job, store):
     assert status["*", "dataset_summary"] == "computed"  # over the 39 good items, with a warning
     failed = [e for e in record["executions"] if e["status"] == "failed"]
     assert "Traceback" in failed[0]["traceback"]
-    lines = failure_lines(Ref(**{k: e[k] for k in ("item", "node", "status", "error", "warnings")},
-                              exec_id=f"{e['item']}/{e['node']}") for e in record["executions"])
+    lines = record_failure_lines(record)
     assert lines[0] == "FAILED item=toy003 node=make_signal: ValueError: expected length >= 1, got 0"
     assert any("left out" in line and "toy003" in line for line in lines)
 

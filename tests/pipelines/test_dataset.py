@@ -17,7 +17,7 @@ RUNTIME = {"P01_03": (198, 7.2), "P02_03": (28, 3.2), "P04_02": (54, 12.1), "P06
            "P09_02": (306, 15.1), "P09_04": (402, 36.1), "P10_02": (50, 15.1), "P10_03": (70, 8.1)}
 
 
-def _artifact(store, record, item, name):
+def stored_artifact(store, record, item, name):
     return store.load(next(e["outputs"][name] for e in record["executions"] if e["item"] == item and name in e["outputs"]))
 
 
@@ -29,7 +29,7 @@ def _hashes(record, node="simulate_sketch"):
 def test_the_papers_table_is_reproduced_from_the_artifacts(built):
     store, record = built
     assert record["summary"]["failed"] == 0
-    table = _artifact(store, record, "*", "dataset_stats")
+    table = stored_artifact(store, record, "*", "dataset_stats")
     got = {m["mode"]: (m["sketches"], m["strokes"], m["shape"], m["scribble"], m["noise"]) for m in table["modes"]}
     assert got == PAPER
     assert (table["sum"]["sketches"], table["sum"]["strokes"], table["sum"]["shape"], table["sum"]["scribble"],
@@ -46,7 +46,7 @@ def test_the_papers_table_is_reproduced_from_the_artifacts(built):
 def test_every_sketch_is_well_formed(built):
     store, record = built
     for item in record["items"]:
-        sk = _artifact(store, record, item, "sketch")
+        sk = stored_artifact(store, record, item, "sketch")
         gt = sk.ground_truth
         counts = sk.vertex_counts()
         assert counts.min() >= 2, item
@@ -105,7 +105,7 @@ def test_another_seed_other_strokes_same_counts(built, tmp_path):
     other = run(dataset_job(), other_store, {"items": {"only": subset}, "simulate_sketch": {"seed": 1}},
                 scheduler=Scheduler("sync"), progress=False, targets=["sketch"])
     for item in subset:
-        a, b = _artifact(store, record, item, "sketch"), _artifact(other_store, other, item, "sketch")
+        a, b = stored_artifact(store, record, item, "sketch"), stored_artifact(other_store, other, item, "sketch")
         assert a.n_strokes == b.n_strokes
         assert [int(np.sum(a.label == k)) for k in (1, 0, -1)] == [int(np.sum(b.label == k)) for k in (1, 0, -1)]
         assert a.positions.shape != b.positions.shape or not np.allclose(a.positions, b.positions)
@@ -128,7 +128,7 @@ def test_calibration_nine_features_significant_pressure_and_tilt_not(built):
     """The behaviour model (not features written into the data) reproduces the paper's relevance split:
     the pipeline's own relevance table (stroke_features -> feature_significance, BH at 0.05)."""
     store, record = built
-    relevance = _artifact(store, record, "*", "relevance")
+    relevance = stored_artifact(store, record, "*", "relevance")
     significant = {r["feature"] for r in relevance["rows"] if r["significant"]}
     assert significant == {"AvgSpeed", "ColorShift", "Density", "Dist", "Duration", "Length", "Order",
                            "PrimSegCount", "Straightness"}
@@ -175,15 +175,15 @@ def test_unknown_variant_is_an_error(tmp_path, capsys):
 def test_a_variant_records_its_noise_model_and_old_records_read_as_paper(tmp_path):
     import json
 
-    from pipelines.cli_dataset import _overrides, _variant
+    from pipelines.dataset_variants import read_variant, variant_overrides
 
     store = Store(str(tmp_path / "s"))
-    assert _variant(store, "mrsketch47")["noise"] == "paper"
+    assert read_variant(store, "mrsketch47")["noise"] == "paper"
     store.write_bytes(store.path("datasets", "old.json"), json.dumps({"name": "old", "seed": 2, "noise_scale": 1.3}).encode())
     store.write_bytes(store.path("datasets", "new.json"),
                       json.dumps({"name": "new", "seed": 0, "noise_scale": 1.0, "noise": "real"}).encode())
-    assert _overrides(_variant(store, "old")) == {"simulate_sketch": {"seed": 2, "noise_scale": 1.3, "noise_model": "paper"}}
-    assert _overrides(_variant(store, "new"))["simulate_sketch"]["noise_model"] == "real"
+    assert variant_overrides(read_variant(store, "old")) == {"simulate_sketch": {"seed": 2, "noise_scale": 1.3, "noise_model": "paper"}}
+    assert variant_overrides(read_variant(store, "new"))["simulate_sketch"]["noise_model"] == "real"
 
 
 @pytest.mark.parametrize("noise, code", [("bogus", 2), ("Paper", 2)])
@@ -193,3 +193,11 @@ def test_dataset_build_rejects_unknown_noise_models(tmp_path, capsys, noise, cod
     with pytest.raises(SystemExit) as exc:
         main(["dataset", "build", "--store", str(tmp_path / "s"), "--name", "x", "--noise", noise])
     assert exc.value.code == code and "invalid choice" in capsys.readouterr().err
+
+
+def test_dataset_variants_examples():
+    import doctest
+
+    import pipelines.dataset_variants
+
+    assert doctest.testmod(pipelines.dataset_variants).failed == 0

@@ -7,9 +7,9 @@ import pytest
 from nodes.baselines.baseline_surface import (
     BaselineSurface,
     _check_normal_parameters,
-    _checked_cloud,
+    checked_cloud,
     _open3d_cloud,
-    _surface_from_arrays,
+    surface_from_arrays,
 )
 from nodes.baselines.stroke_point_cloud import StrokePointCloud
 
@@ -18,7 +18,7 @@ from . import flat_cloud, sphere_cloud
 
 def test_surface_from_arrays_keeps_only_used_vertices_in_order():
     vertices = np.arange(18, dtype=float).reshape(6, 3)
-    s = _surface_from_arrays(vertices, np.array([[5, 1, 3], [3, 1, 4]]), "x", 6, "n")
+    s = surface_from_arrays(vertices, np.array([[5, 1, 3], [3, 1, 4]]), "x", 6, "n")
     np.testing.assert_array_equal(s.vertices, vertices[[1, 3, 4, 5]])
     np.testing.assert_array_equal(s.triangles, [[3, 0, 1], [1, 0, 2]])
     assert s.triangles.dtype == np.int64 and s.n_points == 6 and s.method == "x"
@@ -28,7 +28,7 @@ def test_area_of_a_unit_square():
     s = BaselineSurface(np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float),
                         np.array([[0, 1, 2], [0, 2, 3]]), "x", 4)
     assert s.area() == pytest.approx(1.0) and s.n_triangles == 2
-    assert _surface_from_arrays(np.zeros((0, 3)), np.zeros((0, 3)), "x", 4, "").area() == 0.0
+    assert surface_from_arrays(np.zeros((0, 3)), np.zeros((0, 3)), "x", 4, "").area() == 0.0
 
 
 @pytest.mark.parametrize("vertices, triangles, match", [
@@ -48,7 +48,7 @@ def test_invalid_surface(vertices, triangles, match):
 ])
 def test_clouds_no_method_can_start_from(points, match):
     with pytest.raises(ValueError, match=match):
-        _checked_cloud(StrokePointCloud(points), "m")
+        checked_cloud(StrokePointCloud(points), "m")
 
 
 @pytest.mark.parametrize("normals, knn, match", [

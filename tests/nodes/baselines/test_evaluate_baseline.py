@@ -7,7 +7,7 @@ import pytest
 from nodes.baselines.baseline_scores import baseline_scores
 from nodes.baselines.baseline_surface import BaselineSurface
 from nodes.baselines.evaluate_baseline import evaluate_baseline
-from tests.nodes.surface.test_evaluate_surface import RING, VERTICES, _sketch
+from tests.nodes.surface.test_evaluate_surface import RING, VERTICES, window_wall_sketch
 
 
 def _surface(vertices=VERTICES, triangles=RING, note="") -> BaselineSurface:
@@ -16,14 +16,14 @@ def _surface(vertices=VERTICES, triangles=RING, note="") -> BaselineSurface:
 
 
 def test_the_exact_surface_scores_perfectly_and_a_shifted_one_does_not():
-    exact = evaluate_baseline(_surface(), _sketch(), samples=2000)
+    exact = evaluate_baseline(_surface(), window_wall_sketch(), samples=2000)
     assert exact["chamfer"] < 1e-6 and exact["fscore_1pct"] == 1.0 and exact["method"] == "poisson"
-    shifted = evaluate_baseline(_surface(VERTICES + [0, 0.5, 0]), _sketch(), samples=2000)
+    shifted = evaluate_baseline(_surface(VERTICES + [0, 0.5, 0]), window_wall_sketch(), samples=2000)
     assert shifted["chamfer"] > 0.1 and shifted["fscore_1pct"] == 0.0
 
 
 def test_an_empty_surface_has_no_chamfer():
-    out = evaluate_baseline(_surface(np.zeros((0, 3)), np.zeros((0, 3)), note="no surface"), _sketch(), samples=100)
+    out = evaluate_baseline(_surface(np.zeros((0, 3)), np.zeros((0, 3)), note="no surface"), window_wall_sketch(), samples=100)
     assert out["chamfer"] is None and out["fscore_1pct"] == 0.0 and out["note"] == "no surface"
 
 
@@ -33,7 +33,7 @@ def test_an_empty_surface_has_no_chamfer():
                                            ({"faces": "x"}, "expected faces in")])
 def test_invalid_parameters(kw, match):
     with pytest.raises(ValueError, match=match):
-        evaluate_baseline(_surface(), _sketch(), **kw)
+        evaluate_baseline(_surface(), window_wall_sketch(), **kw)
 
 
 def _row(chamfer, f):

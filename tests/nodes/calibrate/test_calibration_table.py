@@ -8,11 +8,11 @@ from nodes.calibrate.ground_truth_intended_curves import ground_truth_intended_c
 from nodes.calibrate.stroke_statistics import stroke_statistics
 
 from .test_compare_statistics import stats
-from .test_ground_truth_intended_curves import _sketch
+from .test_ground_truth_intended_curves import ground_truth_sketch
 
 
 def test_table_measures_the_sketches_against_their_ground_truth():
-    sketch = _sketch()
+    sketch = ground_truth_sketch()
     real = [stats("cassie_graph", [0.01, 0.02, 0.03], sketch_id="r1"), stats("cassie_graph", [0.04], sketch_id="r1")]
     table = calibration_table([sketch], real)
     expected = stroke_statistics(sketch, ground_truth_intended_curves(sketch)).samples()["deviation_mean"]
@@ -21,8 +21,8 @@ def test_table_measures_the_sketches_against_their_ground_truth():
 
 
 @pytest.mark.parametrize("sketches, real, match", [
-    (lambda: [_sketch(), _sketch()], lambda: [], "expected unique simulated sketch ids"),
-    (lambda: [_sketch()], lambda: [stats("ground_truth", [0.1])], "expected real statistics"),
+    (lambda: [ground_truth_sketch(), ground_truth_sketch()], lambda: [], "expected unique simulated sketch ids"),
+    (lambda: [ground_truth_sketch()], lambda: [stats("ground_truth", [0.1])], "expected real statistics"),
 ])
 def test_invalid_inputs(sketches, real, match):
     with pytest.raises(ValueError, match=match):

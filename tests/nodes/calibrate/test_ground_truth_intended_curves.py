@@ -26,7 +26,7 @@ STROKES = [  # (vertices, label, GT edges)
 ]
 
 
-def _sketch():
+def ground_truth_sketch():
     sketch = make_sketch([s for s, _, _ in STROKES])
     empty = Ragged.from_list([], dtype=np.int64)
     gt = GroundTruth(
@@ -43,7 +43,7 @@ def _sketch():
 
 @pytest.fixture(scope="module")
 def curves():
-    return ground_truth_intended_curves(_sketch())
+    return ground_truth_intended_curves(ground_truth_sketch())
 
 
 def test_every_edge_is_a_curve_and_junctions_are_where_two_edges_meet(curves):
@@ -78,7 +78,7 @@ def test_same_sketch_same_artifact(curves, tmp_path):
     from s2s_graph.store import Store
 
     store = Store(str(tmp_path / "s"))
-    assert store.put(curves) == store.put(ground_truth_intended_curves(_sketch()))
+    assert store.put(curves) == store.put(ground_truth_intended_curves(ground_truth_sketch()))
     back = store.load(store.put(curves))
     np.testing.assert_array_equal(back.paths.values, curves.paths.values)
 
@@ -89,11 +89,11 @@ def test_same_sketch_same_artifact(curves, tmp_path):
 ])
 def test_sketches_without_ground_truth_or_labels_are_rejected(change, match):
     with pytest.raises(ValueError, match=match):
-        ground_truth_intended_curves(dataclasses.replace(_sketch(), **change))
+        ground_truth_intended_curves(dataclasses.replace(ground_truth_sketch(), **change))
 
 
 def test_ground_truth_of_other_strokes_is_rejected():
-    sketch = _sketch()
+    sketch = ground_truth_sketch()
     gt = dataclasses.replace(sketch.ground_truth, stroke_edges=Ragged.from_list([np.zeros(0, np.int64)],
                                                                                   dtype=np.int64))
     with pytest.raises(ValueError, match="expected stroke_edges for its 6 strokes, got 1"):

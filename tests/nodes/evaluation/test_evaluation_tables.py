@@ -8,7 +8,7 @@ import pytest
 from nodes.evaluation.evaluation_tables import COLUMNS, evaluation_tables
 
 
-def _inputs(chamfers=(0.01, None), modes=("cube", "imagination")):
+def evaluation_inputs(chamfers=(0.01, None), modes=("cube", "imagination")):
     ids = [f"S{k}" for k in range(len(chamfers))]
     counts = {i: {"id": i, "mode": m, "archetype": "box", "strokes": 10 + k, "scale": 2.0}
               for k, (i, m) in enumerate(zip(ids, modes))}
@@ -25,7 +25,7 @@ def _inputs(chamfers=(0.01, None), modes=("cube", "imagination")):
 
 
 def test_rows_carry_every_column_and_means_skip_undefined_scores():
-    out = evaluation_tables(*_inputs())
+    out = evaluation_tables(*evaluation_inputs())
     assert out["n_sketches"] == 2 and out["columns"] == list(COLUMNS)
     first = out["sketches"][0]
     assert first["id"] == "S0" and first["mode"] == "cube" and first["shape_ari"] == pytest.approx(0.9)
@@ -38,7 +38,7 @@ def test_rows_carry_every_column_and_means_skip_undefined_scores():
 
 
 def test_groups_by_mode_and_archetype():
-    out = evaluation_tables(*_inputs(chamfers=(0.01, 0.03, 0.05), modes=("cube", "cube", "observation")))
+    out = evaluation_tables(*evaluation_inputs(chamfers=(0.01, 0.03, 0.05), modes=("cube", "cube", "observation")))
     assert out["by_mode"]["cube"]["n"] == 2 and out["by_mode"]["cube"]["sketches"] == ["S0", "S1"]
     assert out["by_mode"]["cube"]["means"]["chamfer"] == pytest.approx(0.02)
     assert out["by_mode"]["observation"]["means"]["chamfer"] == pytest.approx(0.05)
@@ -46,7 +46,7 @@ def test_groups_by_mode_and_archetype():
 
 
 def test_paired_comparison_uses_only_sketches_where_both_surfaces_exist():
-    args = list(_inputs(chamfers=(0.01, None, 0.05), modes=("cube",) * 3))
+    args = list(evaluation_inputs(chamfers=(0.01, None, 0.05), modes=("cube",) * 3))
     args[5] = {"S0": {"chamfer": 0.02, "fscore_1pct": 0.5}, "S1": {"chamfer": 0.04, "fscore_1pct": 0.5},
                "S2": {"chamfer": None, "fscore_1pct": 0.0}}
     paired = evaluation_tables(*args)["paired"]["poisson"]
@@ -55,7 +55,7 @@ def test_paired_comparison_uses_only_sketches_where_both_surfaces_exist():
 
 
 def test_nan_scores_are_undefined():
-    args = list(_inputs(chamfers=(0.01, 0.02)))
+    args = list(evaluation_inputs(chamfers=(0.01, 0.02)))
     args[2]["S1"]["curve_deviation"] = math.nan
     out = evaluation_tables(*args)
     assert out["sketches"][1]["curve_deviation"] is None and out["means"]["curve_deviation"] == pytest.approx(0.3)
@@ -79,7 +79,7 @@ def _no_sketches(args):
     (_no_sketches, "expected at least one sketch, got none"),
 ])
 def test_invalid_inputs(corrupt, match):
-    args = list(_inputs())
+    args = list(evaluation_inputs())
     corrupt(args)
     with pytest.raises(ValueError, match=match):
         evaluation_tables(*args)

@@ -6,12 +6,12 @@ import pytest
 from nodes.evaluation.evaluation_tables import evaluation_tables
 from nodes.report.evaluation_markdown import evaluation_markdown
 from nodes.report.evaluation_plots import evaluation_plots
-from tests.nodes.evaluation.test_evaluation_tables import _inputs
+from tests.nodes.evaluation.test_evaluation_tables import evaluation_inputs
 
 
 @pytest.fixture
 def report():
-    tables = evaluation_tables(*_inputs(chamfers=(0.01, 0.02)))
+    tables = evaluation_tables(*evaluation_inputs(chamfers=(0.01, 0.02)))
     seconds = {"i": 0.5, "ii": 0.25, "iii": 1.0, "iv": 2.0}
     rows = [{**r, "seconds": seconds} for r in tables["sketches"]]
     summary = {"classification": tables["classification"], **{k: tables["means"][k] for k in (

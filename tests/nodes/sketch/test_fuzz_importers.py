@@ -23,7 +23,7 @@ import pytest
 from hypothesis import HealthCheck, event, example, given, settings
 from hypothesis import strategies as st
 
-from nodes.sketch._defaults import MAX_COORDINATE, MAX_SPAN_WIDTHS, _default_width
+from nodes.sketch.importer_rules import MAX_COORDINATE, MAX_SPAN_WIDTHS, diagonal_width
 from nodes.sketch.import_sketch import import_sketch
 from nodes.sketch.model import INK_WIDTH_RANGE, STROKE_FIELDS, VERTEX_FIELDS, Sketch
 from nodes.sketch.write_s2s_json import write_s2s_json
@@ -80,7 +80,7 @@ def bad(points: list[list[float]]) -> bool:
 def too_wide(rows: list[list[list[float]]], width: float | None = None) -> bool:
     """Whether the (valid) strokes span more than MAX_SPAN_WIDTHS × the width (default: the default rule)."""
     points = np.concatenate([np.asarray(r, dtype=float) for r in rows])
-    width = _default_width(points) if width is None else width
+    width = diagonal_width(points) if width is None else width
     return float(np.linalg.norm(points.max(axis=0) - points.min(axis=0))) > MAX_SPAN_WIDTHS * width
 
 

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from nodes.sketch._defaults import _rule_width
+from nodes.sketch.importer_rules import rule_width
 from nodes.sketch.model import STROKE_FIELDS, VERTEX_FIELDS
 from nodes.sketch.read_cassie_history import read_cassie_history
 from nodes.sketch.read_s2s_json import read_s2s_json
@@ -33,7 +33,7 @@ def test_imports_the_cassie_samples(stem):
         if paper not in ("creationTime", "inkWidth"):
             assert sketch.present[paper] is False and getattr(sketch, attr) is None, paper
     assert sketch.present["inkWidth"] is False
-    width, rule, extra = _rule_width(sketch.offsets, sketch.positions, "spacing")
+    width, rule, extra = rule_width(sketch.offsets, sketch.positions, "spacing")
     assert sketch.meta == {"source_format": "cassie-history", "file": path.name, "units": "m",
                            "ink_width_default": width, "ink_width_rule": rule, **extra}
     assert set(extra) == {"ink_width_spacing"}  # CASSIE strokes are drawn beside each other

@@ -3,7 +3,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from nodes.sketch._defaults import _default_width
+from nodes.sketch.importer_rules import diagonal_width
 from nodes.sketch.read_cassie_history import read_cassie_history
 from nodes.sketch.read_curves import read_curves
 from s2s_graph.errors import InputError
@@ -23,7 +23,7 @@ def test_imports_the_cassie_samples(stem):
     assert sketch.stroke_id.tolist() == list(range(len(headers)))
     assert sketch.meta["source_format"] == "cassie-curves" and sketch.meta["file"] == path.name
     assert not any(sketch.present.values()) and sketch.creation_time is None and sketch.normals is None
-    assert sketch.meta["ink_width_default"] == _default_width(sketch.positions)
+    assert sketch.meta["ink_width_default"] == diagonal_width(sketch.positions)
     # The .curves file is the final state of the sketch history: the same polylines.
     history = read_cassie_history(cassie_file(f"sketch_history/{stem}.json").read_bytes())
     assert np.array_equal(sketch.offsets, history.offsets) and np.array_equal(sketch.positions, history.positions)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from jsonschema import Draft202012Validator
 
-from nodes.sketch._defaults import _default_width
+from nodes.sketch.importer_rules import diagonal_width
 from nodes.sketch.model import BRUSHES, CANVAS_TYPES, INK_WIDTH_RANGE, LABELS, STROKE_FIELDS, VERTEX_FIELDS
 from nodes.sketch.read_s2s_json import read_s2s_json
 from nodes.sketch.write_s2s_json import write_s2s_json
@@ -65,7 +65,7 @@ def test_recorded_default_width_is_kept():
            "strokes": [{"id": 0, "vertices": {"position": [[0, 0, 0], [30, 40, 120]]}}]}
     sketch = read_s2s_json(to_bytes(doc))
     assert sketch.ink_width.tolist() == [0.02] and sketch.has("inkWidth") is False
-    assert _default_width(sketch.positions) == 1.0  # the rule would have given another width
+    assert diagonal_width(sketch.positions) == 1.0  # the rule would have given another width
 
 
 def test_present_key_is_optional(document):

@@ -24,7 +24,7 @@ def _edges(points: np.ndarray) -> list[np.ndarray]:
     return [np.linspace(points[i], points[(i + 1) % 4], 11) for i in range(4)]
 
 
-def _sketch(stroke_face=(0, 0, 0)) -> Sketch:
+def window_wall_sketch(stroke_face=(0, 0, 0)) -> Sketch:
     gt = GroundTruth(
         vertices=VERTICES, edge_vertices=np.array([[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 7], [7, 4]]),
         edges=Ragged.from_list(_edges(OUTER) + _edges(INNER), dtype=np.float64, width=(3,)),
@@ -55,7 +55,7 @@ def _two_face_sketch(stroke_face=(0, 0, 0)) -> Sketch:
     """The wall (face 0) and a floor square beside it (face 1, unscribbled by default)."""
     import dataclasses
 
-    base = _sketch()
+    base = window_wall_sketch()
     gt = base.ground_truth
     floor = np.array([[3, 0, 0], [4, 0, 0], [4, 1, 0], [3, 1, 0]], dtype=float)
     vertices = np.vstack([VERTICES, floor])
@@ -74,20 +74,20 @@ def _two_face_sketch(stroke_face=(0, 0, 0)) -> Sketch:
 
 
 def test_the_exact_surface_scores_perfectly():
-    out = evaluate_surface(_patches(RING), scribble_clusters([0, 0, 0]), _sketch(), samples=4000)
+    out = evaluate_surface(_patches(RING), scribble_clusters([0, 0, 0]), window_wall_sketch(), samples=4000)
     assert out["face_precision"] == out["face_recall"] == out["face_f1"] == 1.0
     assert out["holes_covered"] == 0 and out["n_holes"] == 1
     assert out["chamfer"] < 1e-6 and out["fscore_1pct"] == 1.0
     # sample-to-sample distances never reach 0: two samplings of one surface lie apart
-    points = evaluate_surface(_patches(RING), scribble_clusters([0, 0, 0]), _sketch(), samples=4000, distance="points")
+    points = evaluate_surface(_patches(RING), scribble_clusters([0, 0, 0]), window_wall_sketch(), samples=4000, distance="points")
     assert 1e-3 < points["chamfer"] < 0.01
     assert out["scribble_ari"] == 1.0 and out["scribble_purity"] == 1.0
     assert out["openings"] is True and out["non_manifold"] is False and out["curved_canvas"] is False
 
 
 def test_a_covered_window_is_counted_and_costs_surface_precision():
-    exact = evaluate_surface(_patches(RING), scribble_clusters([0, 0, 0]), _sketch(), samples=4000)
-    out = evaluate_surface(_patches(FULL), scribble_clusters([0, 0, 0]), _sketch(), samples=4000)
+    exact = evaluate_surface(_patches(RING), scribble_clusters([0, 0, 0]), window_wall_sketch(), samples=4000)
+    out = evaluate_surface(_patches(FULL), scribble_clusters([0, 0, 0]), window_wall_sketch(), samples=4000)
     assert out["holes_covered"] == 1
     assert out["face_f1"] == 1.0  # its boundary is the face's outer boundary
     assert out["surface_precision"] < exact["surface_precision"] - 0.05
@@ -96,13 +96,13 @@ def test_a_covered_window_is_counted_and_costs_surface_precision():
 
 def test_a_patch_off_the_face_does_not_match():
     shifted = VERTICES + [0.0, 0.5, 0.0]
-    out = evaluate_surface(_patches(RING, shifted), scribble_clusters([0, 0, 0]), _sketch(), samples=2000)
+    out = evaluate_surface(_patches(RING, shifted), scribble_clusters([0, 0, 0]), window_wall_sketch(), samples=2000)
     assert out["face_precision"] == out["face_recall"] == 0.0
     assert out["fscore_1pct"] == 0.0
 
 
 def test_no_patch_has_no_chamfer():
-    out = evaluate_surface(_patches(np.zeros((0, 3))), scribble_clusters([0, 0, 0]), _sketch(), samples=100)
+    out = evaluate_surface(_patches(np.zeros((0, 3))), scribble_clusters([0, 0, 0]), window_wall_sketch(), samples=100)
     assert out["chamfer"] is None and out["fscore_1pct"] == 0.0 and out["face_recall"] == 0.0
     assert out["n_patches"] == 0
 
@@ -117,8 +117,8 @@ def test_scribble_scores_use_true_scribbles_only():
 
 
 def test_deterministic_for_a_seed():
-    a = evaluate_surface(_patches(FULL), scribble_clusters([0, 0, 0]), _sketch(), samples=500, seed=3)
-    b = evaluate_surface(_patches(FULL), scribble_clusters([0, 0, 0]), _sketch(), samples=500, seed=3)
+    a = evaluate_surface(_patches(FULL), scribble_clusters([0, 0, 0]), window_wall_sketch(), samples=500, seed=3)
+    b = evaluate_surface(_patches(FULL), scribble_clusters([0, 0, 0]), window_wall_sketch(), samples=500, seed=3)
     assert a == b
 
 
@@ -134,13 +134,13 @@ def test_deterministic_for_a_seed():
 )
 def test_invalid_parameters(kw, match):
     with pytest.raises(ValueError, match=match):
-        evaluate_surface(_patches(RING), scribble_clusters([0, 0, 0]), _sketch(), **kw)
+        evaluate_surface(_patches(RING), scribble_clusters([0, 0, 0]), window_wall_sketch(), **kw)
 
 
 def test_a_sketch_without_ground_truth_is_rejected():
     import dataclasses
 
-    sketch = dataclasses.replace(_sketch(), ground_truth=None)
+    sketch = dataclasses.replace(window_wall_sketch(), ground_truth=None)
     with pytest.raises(ValueError, match="sketch wall: expected a ground truth"):
         evaluate_surface(_patches(RING), scribble_clusters([0, 0, 1]), sketch)
 

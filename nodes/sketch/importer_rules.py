@@ -54,10 +54,10 @@ _SPACING_RULE = "clip(median spacing of nearby strokes / 1.5, max(0.01, diagonal
 #: Over-sketched strokes lie within the paper's matching radius, 1.5 inkWidths, of each other.
 _SPACING_RADII = 1.5
 #: Every optional field (paper name), in the order the writer lists them.
-_OPTIONAL_FIELDS: tuple[str, ...] = (*VERTEX_FIELDS, *STROKE_FIELDS)
+OPTIONAL_FIELDS: tuple[str, ...] = (*VERTEX_FIELDS, *STROKE_FIELDS)
 
 
-def _default_width(positions: np.ndarray) -> float:
+def diagonal_width(positions: np.ndarray) -> float:
     """Default ink width of a sketch whose source records none.
 
     Parameters
@@ -75,7 +75,7 @@ def _default_width(positions: np.ndarray) -> float:
     return float(np.clip(_WIDTH_FRACTION * diagonal, *INK_WIDTH_RANGE))
 
 
-def _rule_width(offsets: np.ndarray, positions: np.ndarray, rule: str) -> tuple[float, str, dict[str, float]]:
+def rule_width(offsets: np.ndarray, positions: np.ndarray, rule: str) -> tuple[float, str, dict[str, float]]:
     """The width of *rule*, its description and what to add to the meta."""
     if rule == "spacing":
         spacing = stroke_spacing(offsets, positions)
@@ -85,11 +85,11 @@ def _rule_width(offsets: np.ndarray, positions: np.ndarray, rule: str) -> tuple[
             low, high = max(INK_WIDTH_RANGE[0], diagonal / MAX_SPAN_WIDTHS * (1 + 1e-9)), INK_WIDTH_RANGE[1]
             width = float(min(max(spacing / _SPACING_RADII, low), high))
             return width, _SPACING_RULE, {"ink_width_spacing": spacing}
-        return _default_width(positions), f"{_WIDTH_RULE} (no strokes beside each other to measure a spacing)", {}
-    return _default_width(positions), _WIDTH_RULE, {}
+        return diagonal_width(positions), f"{_WIDTH_RULE} (no strokes beside each other to measure a spacing)", {}
+    return diagonal_width(positions), _WIDTH_RULE, {}
 
 
-def _check_span(positions: np.ndarray, width: np.ndarray, *, name: str, sketch_id: str) -> None:
+def check_span(positions: np.ndarray, width: np.ndarray, *, name: str, sketch_id: str) -> None:
     """The sketch spans at most :data:`MAX_SPAN_WIDTHS` times its thinnest inkWidth."""
     if len(positions) == 0 or len(width) == 0:
         return
@@ -101,7 +101,7 @@ def _check_span(positions: np.ndarray, width: np.ndarray, *, name: str, sketch_i
                          file=name or None, sketch=sketch_id, field="position")
 
 
-def _width_default(offsets: np.ndarray, positions: np.ndarray, default_width: float | None, *, name: str,
+def resolve_default_width(offsets: np.ndarray, positions: np.ndarray, default_width: float | None, *, name: str,
                    width_rule: str = "spacing") -> tuple[float, dict[str, Any]]:
     """The width to fill in and the meta entries that say how it was chosen (the given
     *default_width*, or *width_rule*)."""
@@ -109,7 +109,7 @@ def _width_default(offsets: np.ndarray, positions: np.ndarray, default_width: fl
         raise InputError(f"expected width_rule in {'|'.join(WIDTH_RULES)}, got {width_rule!r}", file=name or None,
                          field="inkWidth")
     if default_width is None:
-        width, rule, extra = _rule_width(offsets, positions, width_rule)
+        width, rule, extra = rule_width(offsets, positions, width_rule)
         return width, {"ink_width_default": width, "ink_width_rule": rule, **extra}
     low, high = INK_WIDTH_RANGE
     if isinstance(default_width, bool) or not isinstance(default_width, (int, float)) \
@@ -124,7 +124,7 @@ def _sketch_id(name: str) -> str:
     return PurePath(name).stem or "sketch"
 
 
-def _json_loads(data: bytes, **kwargs: Any) -> Any:
+def json_loads(data: bytes, **kwargs: Any) -> Any:
     """``json.loads`` whose nesting-depth failure is a ``ValueError`` like any other invalid JSON.
 
     Python's parser recurses once per nested list or object; a file nested deeper than the
@@ -136,13 +136,13 @@ def _json_loads(data: bytes, **kwargs: Any) -> Any:
         raise ValueError(f"nested deeper than the parser's limit (about {sys.getrecursionlimit()} levels)") from None
 
 
-def _describe(value: Any, limit: int = 60) -> str:
+def describe(value: Any, limit: int = 60) -> str:
     """Short repr of a JSON value for an error message."""
     text = repr(value)
     return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
-def _triage(
+def triage_strokes(
     problems: list[tuple[int, str | None, str]],
     ids: dict[int, Any],
     *,
@@ -173,7 +173,7 @@ def _triage(
     ]
 
 
-def _check_kept(indices: list[int], ids: list[int], skipped: list[dict[str, Any]], *, name: str) -> None:
+def check_kept(indices: list[int], ids: list[int], skipped: list[dict[str, Any]], *, name: str) -> None:
     """At least one stroke is left and stroke ids are unique."""
     if not indices:
         raise InputError(f"expected at least 1 valid stroke, got none ({len(skipped)} skipped)", file=name or None)
@@ -186,7 +186,7 @@ def _check_kept(indices: list[int], ids: list[int], skipped: list[dict[str, Any]
 
 
 @dataclass(frozen=True)
-class _Stroke:
+class PolylineStroke:
     """One stroke as parsed from a polyline-only source, before its checks.
 
     ``index`` is its position in the source, ``points`` its (k, 3) vertices as parsed, and
@@ -200,7 +200,7 @@ class _Stroke:
     error: tuple[str | None, str] | None = None
 
 
-def _polyline_problem(stroke: _Stroke, *, field: str, with_time: bool) -> tuple[str | None, str] | None:
+def _polyline_problem(stroke: PolylineStroke, *, field: str, with_time: bool) -> tuple[str | None, str] | None:
     """The (field, message) problem of *stroke*, or None: at least 2 finite (x, y, z) vertices
     within :data:`MAX_COORDINATE`."""
     if stroke.error is not None:
@@ -208,7 +208,7 @@ def _polyline_problem(stroke: _Stroke, *, field: str, with_time: bool) -> tuple[
     try:
         points = np.asarray(stroke.points, dtype=np.float64)
     except (TypeError, ValueError, OverflowError):
-        return field, f"expected numeric [x, y, z] vertices, got {_describe(stroke.points)}"
+        return field, f"expected numeric [x, y, z] vertices, got {describe(stroke.points)}"
     if points.size == 0:
         points = points.reshape(0, 3)
     if points.ndim != 2 or points.shape[1] != 3:
@@ -227,8 +227,8 @@ def _polyline_problem(stroke: _Stroke, *, field: str, with_time: bool) -> tuple[
     return None
 
 
-def _polyline_sketch(
-    strokes: list[_Stroke],
+def polyline_sketch(
+    strokes: list[PolylineStroke],
     *,
     name: str,
     source_format: str,
@@ -252,21 +252,21 @@ def _polyline_sketch(
         problem = _polyline_problem(stroke, field=points_field, with_time=with_time)
         if problem is not None:
             problems.append((stroke.index, *problem))
-    skipped = _triage(problems, {s.index: s.id for s in strokes}, name=name,
+    skipped = triage_strokes(problems, {s.index: s.id for s in strokes}, name=name,
                       skip_invalid_strokes=skip_invalid_strokes)
     bad = {p[0] for p in problems}
     kept = [s for s in strokes if s.index not in bad]
-    _check_kept([s.index for s in kept], [s.id for s in kept], skipped, name=name)
+    check_kept([s.index for s in kept], [s.id for s in kept], skipped, name=name)
 
     rows = [np.asarray(s.points, dtype=np.float64) for s in kept]
     positions = np.concatenate(rows)
     offsets = np.concatenate([[0], np.cumsum([len(r) for r in rows])]).astype(np.int64)
-    width, width_meta = _width_default(offsets, positions, default_width, name=name, width_rule=width_rule)
-    _check_span(positions, np.array([width]), name=name, sketch_id=_sketch_id(name))
+    width, width_meta = resolve_default_width(offsets, positions, default_width, name=name, width_rule=width_rule)
+    check_span(positions, np.array([width]), name=name, sketch_id=_sketch_id(name))
     meta: dict[str, Any] = {"source_format": source_format, "file": name, "units": "m", **width_meta}
     if skip_invalid_strokes:
         meta["skipped_strokes"] = skipped
-    present = dict.fromkeys(_OPTIONAL_FIELDS, False)
+    present = dict.fromkeys(OPTIONAL_FIELDS, False)
     present["creationTime"] = with_time
     return Sketch(
         sketch_id=_sketch_id(name),

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.interpolate import make_lsq_spline
 
 from nodes.sketch.model import Sketch
 
@@ -15,6 +16,7 @@ from .polylines import arc_length, project_onto_polyline
 STATISTICS: dict[str, str] = {
     "deviation_mean": "stroke: mean distance to its intended curve (along its arc) / stroke length",
     "deviation_max": "stroke: largest distance to its intended curve / stroke length",
+    "fit_deviation": "stroke: mean distance to its own least-squares cubic (4 control points) / stroke length",
     "end_gap": "stroke end aiming at a junction: distance to it / stroke length",
     "overshoot": "stroke end passing its junction: distance past it along the curve / stroke length",
     "undershoot": "stroke end stopping short of its junction: distance left along the curve / stroke length",
@@ -45,6 +47,10 @@ class StrokeStatistics:
     deviation_mean, deviation_max : (n,) float64
         Mean (over the stroke's arc length) and largest distance of the stroke to its intended
         path / stroke length.
+    fit_deviation : (n,) float64
+        Mean (over the stroke's arc length) distance of the stroke to its own least-squares
+        cubic B-spline / stroke length: the wobble no single curve of the paper's model follows,
+        measured without any intended curve (NaN for a stroke with too few distinct vertices).
     spacing : (n,) float64
         Median distance between consecutive vertices / stroke length.
     speed : (n,) float64, diagonals per second
@@ -67,6 +73,7 @@ class StrokeStatistics:
     length: np.ndarray
     deviation_mean: np.ndarray
     deviation_max: np.ndarray
+    fit_deviation: np.ndarray
     spacing: np.ndarray
     speed: np.ndarray
     end_gap: np.ndarray
@@ -88,6 +95,7 @@ class StrokeStatistics:
         hooks = self.end_hook[np.isfinite(self.end_hook)]
         values = {
             "deviation_mean": self.deviation_mean, "deviation_max": self.deviation_max,
+            "fit_deviation": self.fit_deviation,
             "end_gap": self.end_gap.ravel(), "overshoot": self.overshoot.ravel(), "undershoot": self.undershoot.ravel(),
             "overshoot_share": np.array([over / aimed]) if aimed else np.zeros(0),
             "end_hook_length": hooks[hooks > 0],
@@ -108,6 +116,8 @@ def stroke_statistics(
     hook_angle: float = np.pi / 2,
     hook_min_chord: float = 0.01,
     junction_snap: float = 1e-3,
+    fit_control_points: int = 4,
+    fit_samples: int = 128,
 ) -> StrokeStatistics:
     """Measure every stroke that draws an intended curve, with scale-free ratios only.
 
@@ -136,6 +146,13 @@ def stroke_statistics(
     the mean over the stroke's arc length, not over its vertices, so a device that samples the
     slow ends of a stroke densely does not weigh them more.
 
+    The deviation from an intended curve needs a reference, and a real sketch's reference (a
+    CASSIE graph segment) is its tool's own fit of the stroke, not the person's intent. The fit
+    deviation needs none: the stroke's distance to the least-squares cubic B-spline with
+    ``fit_control_points`` control points (uniform knots, chord-length parameter) fitted to it
+    alone, the curve model the paper gives one drawn curve. A stroke that only bows or misses
+    its target has a small fit deviation; one that wobbles around its path has a large one.
+
     Parameters
     ----------
     sketch : Sketch
@@ -153,6 +170,10 @@ def stroke_statistics(
         still counts on a stroke fifty ink widths long.
     junction_snap : float, default 1e-3
         Distance under which a junction is at the path's end, × diagonal (> 0).
+    fit_control_points : int, default 4
+        Control points of the stroke's own cubic fit (the paper's per curve), at least 4.
+    fit_samples : int, default 128
+        Samples of that fit the stroke is projected onto, at least 2.
 
     Returns
     -------
@@ -165,15 +186,17 @@ def stroke_statistics(
         Intended curves of other strokes, or parameters out of range.
     """
     if not (reach > 0 and 0 < hook_window < 0.5 and 0 < hook_angle < np.pi and 0 <= hook_min_chord < hook_window
-            and junction_snap > 0):
+            and junction_snap > 0 and fit_control_points >= 4 and fit_samples >= 2):
         raise ValueError(f"expected reach > 0, hook_window in (0, 0.5), hook_angle in (0, π), hook_min_chord in "
-                         f"[0, hook_window), junction_snap > 0, got {reach}, {hook_window}, {hook_angle}, "
-                         f"{hook_min_chord}, {junction_snap}")
+                         f"[0, hook_window), junction_snap > 0, fit_control_points >= 4, fit_samples >= 2, got "
+                         f"{reach}, {hook_window}, {hook_angle}, {hook_min_chord}, {junction_snap}, "
+                         f"{fit_control_points}, {fit_samples}")
     if not np.array_equal(np.asarray(intended.stroke_id), np.asarray(sketch.stroke_id)):
         raise ValueError(f"expected intended curves of the {sketch.n_strokes} strokes of sketch {sketch.sketch_id}, "
                          f"got {intended.n_strokes} strokes of {intended.sketch_id} with other ids")
     n = sketch.n_strokes
-    per_stroke = {k: np.full(n, np.nan) for k in ("length", "deviation_mean", "deviation_max", "spacing", "speed")}
+    per_stroke = {k: np.full(n, np.nan) for k in ("length", "deviation_mean", "deviation_max", "fit_deviation", "spacing",
+                                                "speed")}
     per_end = {k: np.full((n, 2), np.nan) for k in ("end_gap", "overshoot", "undershoot", "end_hook")}
     times = sketch.timestamps if sketch.has("timestamp") and sketch.timestamps is not None else None
     for i in range(n):
@@ -187,6 +210,7 @@ def stroke_statistics(
         # along the stroke's arc, not per vertex: devices sample at different rates and densities
         per_stroke["deviation_mean"][i] = np.trapezoid(distance, t) / length / length
         per_stroke["deviation_max"][i] = distance.max() / length
+        per_stroke["fit_deviation"][i] = _fit_deviation(stroke, t, fit_control_points, fit_samples)
         per_stroke["spacing"][i] = np.median(np.diff(t)) / length
         if times is not None:
             stamps = times[sketch.offsets[i] : sketch.offsets[i + 1]]
@@ -234,6 +258,22 @@ def _end(points: np.ndarray, path: np.ndarray, junctions: np.ndarray, *, snap: f
         if norm > 0:
             along += max(float((end - path[-1]) @ tangent) / norm, 0.0)
     return gap / length, (along - at_junction) / length
+
+
+def _fit_deviation(stroke: np.ndarray, t: np.ndarray, n_control: int, n_samples: int) -> float:
+    """Arc-length mean distance of *stroke* to its own least-squares cubic, / its length (NaN when
+    fewer distinct vertices than control points leave the fit undetermined)."""
+    keep = np.concatenate([[True], np.diff(t) > 0])  # repeated vertices would repeat a parameter
+    u = t[keep] / t[-1]
+    if len(u) < n_control:
+        return float("nan")
+    knots = np.concatenate([np.zeros(4), np.linspace(0.0, 1.0, n_control - 2)[1:-1], np.ones(4)])
+    try:
+        fit = make_lsq_spline(u, stroke[keep], knots, k=3)
+    except (ValueError, np.linalg.LinAlgError):  # Schoenberg-Whitney fails on clumped vertices
+        return float("nan")
+    distance, _ = project_onto_polyline(stroke, fit(np.linspace(0.0, 1.0, n_samples)))
+    return float(np.trapezoid(distance, t) / t[-1] / t[-1])
 
 
 def _hook(points: np.ndarray, window: float, angle: float, min_chord: float) -> float:

@@ -16,6 +16,7 @@ def stats(source: str, deviation, *, speed=None, sketch_id="s") -> StrokeStatist
     return StrokeStatistics(
         sketch_id=sketch_id, source=source, stroke_id=np.arange(n), length=np.ones(n),
         deviation_mean=np.asarray(deviation, np.float64), deviation_max=np.asarray(deviation, np.float64) * 2,
+        fit_deviation=np.asarray(deviation, np.float64) / 2,
         spacing=np.full(n, 0.1), speed=nan if speed is None else np.asarray(speed, np.float64), end_gap=ends,
         overshoot=ends, undershoot=ends, end_hook=np.zeros((n, 2)), curve_strokes=np.ones(n),
         curve_passes=np.ones(n), curve_strokes_per_pass=np.ones(n),

@@ -45,6 +45,37 @@ def test_mean_deviation_does_not_depend_on_the_sampling():
     assert tilted[0].deviation_mean[0] == pytest.approx(0.01 / np.hypot(1, 0.02), rel=1e-3)
 
 
+def test_fit_deviation_of_a_straight_stroke_is_zero():
+    stats = _one(line((0, 0.02, 0), (1, 0.02, 0), 101))  # off its intended curve, on its own fit
+    assert stats.fit_deviation[0] == pytest.approx(0.0, abs=1e-9)
+    assert stats.deviation_mean[0] == pytest.approx(0.02)
+
+
+def test_fit_deviation_of_a_zig_zag_is_half_its_amplitude():
+    # 20 teeth of amplitude a about the x axis: the cubic fit is the axis, and along a tooth's
+    # constant slope the distance to it is uniform in [0, a], mean a / 2
+    a, teeth = 0.01, 20
+    x = np.linspace(0, 1, 4 * teeth + 1)
+    y = a * np.tile([0.0, 1.0, 0.0, -1.0], teeth + 1)[: len(x)]
+    stroke = np.column_stack([x, y, np.zeros_like(x)])
+    length = np.linalg.norm(np.diff(stroke, axis=0), axis=1).sum()
+    assert _one(stroke).fit_deviation[0] == pytest.approx(a / 2 / length, rel=0.05)  # the fit bends a little at the ends
+
+
+def test_a_bow_has_a_small_fit_deviation_but_a_large_deviation():
+    s = np.linspace(0, 1, 201)
+    bow = np.column_stack([s, 0.1 * np.sin(np.pi * s), np.zeros_like(s)])  # bows 0.1 off its straight path
+    stats = _one(bow)
+    assert stats.deviation_mean[0] > 0.05
+    assert stats.fit_deviation[0] < stats.deviation_mean[0] / 20
+
+
+def test_fit_deviation_needs_as_many_distinct_vertices_as_control_points():
+    stroke = np.array([[0, 0, 0], [0.5, 0, 0], [0.5, 0, 0], [1, 0, 0]], dtype=np.float64)  # three distinct
+    assert np.isnan(_one(stroke).fit_deviation[0])
+    assert np.isfinite(_one(np.insert(stroke, 3, [0.75, 0, 0], axis=0)).fit_deviation[0])
+
+
 def test_overshoot_past_the_end_junction():
     stats = _one(line((0, 0, 0), (1.1, 0, 0), 111))
     assert stats.overshoot[0, 1] == pytest.approx(0.1 / 1.1)
@@ -174,6 +205,8 @@ def test_statistics_are_deterministic_and_round_trip(tmp_path):
     ({"hook_min_chord": 0.1}, "hook_min_chord in"),
     ({"hook_min_chord": -0.01}, "hook_min_chord in"),
     ({"junction_snap": 0.0}, "junction_snap > 0"),
+    ({"fit_control_points": 3}, "fit_control_points >= 4"),
+    ({"fit_samples": 1}, "fit_samples >= 2"),
 ])
 def test_invalid_parameters(params, match):
     with pytest.raises(ValueError, match=match):

@@ -12,6 +12,11 @@ from nodes.sketch.model import Sketch
 from s2s_graph.errors import InputError
 
 FORMATS = ("auto", "s2s", "cassie", "curves", "obj")
+#: ``nodes.sketch.read_cassie_history.CASSIE_CURVES``, spelled here so that parsing the command line
+#: imports no scipy.
+CASSIE_CURVES = ("raw", "neatened")
+CASSIE_CURVES_HELP = ("a CASSIE history's strokes: the person's input_samples (raw, default) or CASSIE's own "
+                      "neatened Bézier curves (neatened: a clean curve network)")
 SUFFIX = ".s2s.json"
 
 
@@ -28,7 +33,8 @@ def add_import_command(subparsers: Any) -> None:
                    help=f"output file (default: <stem>{SUFFIX} in the current directory)")
     p.add_argument("--default-width", type=float, metavar="W",
                    help="ink width in metres for sources that record none "
-                        "(default: 1%% of the bounding-box diagonal, clipped to [0.01, 1])")
+                        "(default: estimated from the spacing of nearby strokes, clipped to [0.01, 1])")
+    p.add_argument("--cassie-curves", choices=CASSIE_CURVES, default="raw", help=CASSIE_CURVES_HELP)
     p.add_argument("--skip-invalid-strokes", action="store_true",
                    help="drop invalid strokes (listed on stderr) instead of failing")
     p.set_defaults(func=cmd_import)
@@ -66,7 +72,7 @@ def _convert(source: Path, out: Path, args: argparse.Namespace) -> tuple[Sketch,
     from nodes.sketch.write_s2s_json import write_s2s_json
 
     sketch = import_sketch(data, source.name, format=args.format, default_width=args.default_width,
-                           skip_invalid_strokes=args.skip_invalid_strokes)
+                           skip_invalid_strokes=args.skip_invalid_strokes, cassie_curves=args.cassie_curves)
     return sketch, write_s2s_json(sketch)
 
 

@@ -15,6 +15,7 @@ from s2s_graph.executor import run
 from s2s_graph.store import Store
 
 from .cassie import CASSIE_DEFAULT
+from .cli_import import CASSIE_CURVES, CASSIE_CURVES_HELP
 from .dataset_variants import DEFAULT_NAME, dataset_job, run_variant_targets, stored_artifact, variant_overrides
 from .runtimes import compute_seconds, timed
 
@@ -157,6 +158,8 @@ def cmd_cassie(args: argparse.Namespace) -> int:
     from nodes.report.cassie_markdown import cassie_markdown
 
     dataset_overrides, cassie_overrides = split_cassie_overrides(args)
+    if args.cassie_curves != "raw":
+        cassie_overrides.setdefault("import_sketch", {})["cassie_curves"] = args.cassie_curves
     store, classifier = dataset_classifier(args, overrides=dataset_overrides)
     only = tuple(s for s in args.only.split(",") if s) if args.only else ()
     scores, record = cassie_networks(store, classifier, directory=Path(args.directory), radius=args.radius, only=only,
@@ -190,4 +193,5 @@ def add_network_command(sub: Any, common: Callable[..., None]) -> None:
                         "the tuning set is ../shared/datasets/cassie-tuning)")
     p.add_argument("--radius", type=float, default=0.02, help="matching distance, metres (default 0.02)")
     p.add_argument("--only", default="", help="comma-separated file stems to run (default all), e.g. 04-1-1,02-2-1")
+    p.add_argument("--cassie-curves", choices=CASSIE_CURVES, default="raw", help=CASSIE_CURVES_HELP)
     p.set_defaults(func=cmd_cassie)

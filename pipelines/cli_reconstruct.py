@@ -23,7 +23,7 @@ from s2s_graph.executor import run
 from s2s_graph.pipeline import Job
 from s2s_graph.store import Store
 
-from .cli_import import FORMATS
+from .cli_import import CASSIE_CURVES, CASSIE_CURVES_HELP, FORMATS
 from .dataset_variants import DEFAULT_NAME, run_variant_targets
 from .runtimes import PAPER_STAGES, compute_seconds, stage_seconds
 
@@ -248,7 +248,7 @@ def cmd_reconstruct(args: argparse.Namespace) -> int:
 
     dataset, job, _ = _jobs()
     theirs, ours = split_overrides(args, job, dataset)
-    ours.setdefault("import_sketch", {})["format"] = args.format
+    ours.setdefault("import_sketch", {}).update(format=args.format, cassie_curves=args.cassie_curves)
     source = Path(args.sketch)
     out = Path(args.output) if args.output else Path("s2s-out") / (source.stem or "sketch")
     # the import first (cheap), so a malformed file fails before any training and writes nothing
@@ -510,6 +510,7 @@ def add_reconstruct_commands(sub: Any, common: Callable[..., None]) -> None:
     p.add_argument("sketch", metavar="SKETCH", help="s2s JSON, CASSIE sketch_history JSON, .curves or .obj")
     p.add_argument("-o", "--output", metavar="OUT/", help="output directory (default: s2s-out/<file stem>/)")
     p.add_argument("--format", choices=FORMATS, default="auto", help="input format (default: detected)")
+    p.add_argument("--cassie-curves", choices=CASSIE_CURVES, default="raw", help=CASSIE_CURVES_HELP)
     p.add_argument("--dataset", default=DEFAULT_NAME, help="dataset variant whose classifier types the strokes")
     p.set_defaults(func=cmd_reconstruct)
     p = sub.add_parser("view", help="the step-by-step 3D viewer of a dataset sketch, with its ground truth")

@@ -27,6 +27,7 @@ def import_sketch(
     default_width: float | None = None,
     skip_invalid_strokes: bool = False,
     width_rule: str = "spacing",
+    cassie_curves: str = "raw",
 ) -> Sketch:
     """Read *data* with the reader of its format.
 
@@ -50,6 +51,10 @@ def import_sketch(
         How the width is chosen without *default_width* (:mod:`nodes.sketch.importer_rules`):
         ``spacing`` from the median distance between nearby strokes (over-sketched strokes lie
         within 1.5 inkWidths of each other), ``diagonal`` ``clip(0.01 * d, 0.01, 1.0)`` metres.
+    cassie_curves : {"raw", "neatened"}
+        For a CASSIE history: the person's ``input_samples`` (``raw``) or CASSIE's own neatened
+        Bézier curves (``neatened``, see
+        :func:`~nodes.sketch.read_cassie_history.read_cassie_history`); other formats take ``raw`` only.
 
     Returns
     -------
@@ -71,8 +76,13 @@ def import_sketch(
     # Named here, not in a module-level table, so the engine's code fingerprint reaches the readers.
     reader = {"s2s": read_s2s_json, "cassie": read_cassie_history, "curves": read_curves,
               "obj": read_obj_polylines}[chosen]
-    return reader(data, name=name, default_width=default_width, skip_invalid_strokes=skip_invalid_strokes,
-                  width_rule=width_rule)
+    options = {"default_width": default_width, "skip_invalid_strokes": skip_invalid_strokes, "width_rule": width_rule}
+    if chosen == "cassie":
+        options["curves"] = cassie_curves
+    elif cassie_curves != "raw":
+        raise InputError(f"expected cassie_curves 'raw' for a {chosen} file (only CASSIE histories carry neatened "
+                         f"curves), got {cassie_curves!r}", file=name or None)
+    return reader(data, name=name, **options)
 
 
 def _detect(data: bytes, name: str) -> str:

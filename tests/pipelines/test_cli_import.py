@@ -93,3 +93,16 @@ def test_refuses_to_overwrite_its_input(workdir, capsys):
 def _write(path: Path) -> Path:
     path.write_bytes(GOOD)
     return path
+
+
+def test_neatened_cassie_curves_option(workdir):
+    from nodes.sketch.read_cassie_history import CASSIE_CURVES
+    from pipelines.cli_import import CASSIE_CURVES as CLI_CHOICES
+
+    assert CLI_CHOICES == CASSIE_CURVES
+    source = cassie_file("sketch_history/01-0-1.json")
+    assert s2s("import", str(source), "--cassie-curves", "neatened", "-o", "neat.json") == 0
+    assert s2s("import", str(source), "-o", "raw.json") == 0
+    neat, raw = (read_s2s_json((workdir / f).read_bytes(), name=f) for f in ("neat.json", "raw.json"))
+    assert neat.meta["cassie_curves"] == "neatened" and "cassie_curves" not in raw.meta
+    assert neat.stroke_id.tolist() == raw.stroke_id.tolist() and len(neat.positions) != len(raw.positions)

@@ -135,3 +135,12 @@ def test_unknown_format_name():
     with pytest.raises(InputError, match=r"expected format in auto\|s2s\|cassie\|curves\|obj, got 'curve' "
                                          r"\(did you mean 'curves'"):
         import_sketch(CURVES, "two.curves", format="curve")
+
+
+def test_neatened_curves_are_read_from_cassie_histories_only():
+    history = json.dumps([{"id": 0, "input_samples": [[0, 0, 0], [1, 0, 0]], "curve_type": "line",
+                           "ctrl_pts": [[[0, 0, 0], [2.0, 0, 0]]], "creation_time": 0.0, "deletion_time": None}])
+    neat = import_sketch(history.encode(), "h.json", cassie_curves="neatened")
+    assert neat.stroke(0)[-1].tolist() == [2.0, 0.0, 0.0] and neat.meta["cassie_curves"] == "neatened"
+    with pytest.raises(InputError, match=r"expected cassie_curves 'raw' for a curves file"):
+        import_sketch(_parallel(0.03), "two.curves", cassie_curves="neatened")

@@ -119,3 +119,61 @@ def test_skip_invalid_strokes_drops_and_lists_them():
 def test_default_width_out_of_range(width):
     with pytest.raises(InputError, match=r"field inkWidth: expected default_width in \[0.01, 1.0\] m"):
         read_cassie_history(_history(_stroke(0)), name=NAME, default_width=width)
+
+
+# ------------------------------------------------------------------ neatened curves (ctrl_pts)
+CUBIC = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0], [3.0, 0.0, 0.0]]  # on the x axis, uniform speed
+BENT = [[3.0, 0.0, 0.0], [3.0, 1.0, 0.0], [3.0, 2.0, 0.0], [3.0, 3.0, 0.0]]  # continues it up the y axis
+
+
+def test_neatened_curves_sample_each_bezier_piece_and_keep_joints_once():
+    data = _history(_stroke(0, ctrl_pts=[CUBIC, BENT]), _stroke(1, ctrl_pts=[[[0, 0, 1.0], [0, 2.0, 1.0]]]))
+    sketch = read_cassie_history(data, name=NAME, curves="neatened", samples_per_piece=4)
+    # a cubic with evenly spaced control points on a line moves at uniform speed: samples at u = 0, 1/3, 2/3, 1
+    np.testing.assert_allclose(sketch.stroke(0), [[0, 0, 0], [1, 0, 0], [2, 0, 0], [3, 0, 0], [3, 1, 0], [3, 2, 0],
+                                                  [3, 3, 0]], atol=1e-12)
+    np.testing.assert_allclose(sketch.stroke(1), [[0, 0, 1], [0, 2 / 3, 1], [0, 4 / 3, 1], [0, 2, 1]], atol=1e-12)
+    assert sketch.meta["cassie_curves"] == "neatened"
+    assert "cassie_curves" not in read_cassie_history(data, name=NAME).meta  # raw sketches keep their bytes
+
+
+def test_neatened_curve_of_a_curved_piece_lies_on_its_bezier():
+    control = np.array([[0, 0, 0], [0, 1, 0], [1, 1, 0], [1, 0, 0]], dtype=np.float64)
+    sketch = read_cassie_history(_history(_stroke(0, ctrl_pts=[control.tolist()])), name=NAME, curves="neatened")
+    u = np.linspace(0, 1, 12)[:, None]
+    bezier = ((1 - u) ** 3 * control[0] + 3 * (1 - u) ** 2 * u * control[1] + 3 * (1 - u) * u**2 * control[2]
+              + u**3 * control[3])
+    np.testing.assert_allclose(sketch.stroke(0), bezier, atol=1e-12)
+
+
+@pytest.mark.parametrize("ctrl_pts, match", [
+    ([], r"expected a non-empty list of Bézier pieces, got \[\]"),
+    ("abc", r"expected a non-empty list of Bézier pieces"),
+    ([[[0, 0, 0]]], r"expected at least 2 control points \[x, y, z\] in piece 0"),
+    ([CUBIC, [[0, 0], [1, 1]]], r"in piece 1"),
+    ([[[0, 0, 0], [float("inf"), 0, 0]]], r"expected finite control points in piece 0"),
+])
+def test_invalid_neatened_curves_name_the_stroke_and_ctrl_pts(ctrl_pts, match):
+    data = _history(_stroke(0, ctrl_pts=[CUBIC]), _stroke(1, ctrl_pts=ctrl_pts))
+    with pytest.raises(InputError, match=match) as info:
+        read_cassie_history(data, name=NAME, curves="neatened")
+    assert (info.value.file, info.value.stroke, info.value.field) == (NAME, 1, "ctrl_pts")
+
+
+@pytest.mark.parametrize("options, match", [
+    ({"curves": "smooth"}, r"expected curves in raw\|neatened, got 'smooth'"),
+    ({"curves": "neatened", "samples_per_piece": 1}, r"expected an integer samples_per_piece >= 2, got 1"),
+])
+def test_invalid_curve_options(options, match):
+    with pytest.raises(InputError, match=match):
+        read_cassie_history(_history(_stroke(0, ctrl_pts=[CUBIC])), name=NAME, **options)
+
+
+def test_neatened_cassie_sample_follows_its_raw_strokes():
+    path = cassie_file("sketch_history/02-1-2.json")  # skips without ../shared
+    raw = read_cassie_history(path.read_bytes(), name=path.name)
+    neat = read_cassie_history(path.read_bytes(), name=path.name, curves="neatened")
+    assert neat.stroke_id.tolist() == raw.stroke_id.tolist()
+    # CASSIE's neatened curve starts near where the person started drawing (its own fit of the stroke)
+    starts = np.array([np.linalg.norm(neat.stroke(i)[0] - raw.stroke(i)[0]) for i in range(raw.n_strokes)])
+    assert np.median(starts) < 0.05

@@ -10,6 +10,7 @@ from pathlib import Path
 from nodes.cassie.cassie_scores import cassie_scores
 from nodes.cassie.evaluate_cassie import evaluate_cassie
 from nodes.cassie.evaluate_cassie_structure import evaluate_cassie_structure
+from nodes.identity.sample_coverage import sample_coverage
 from nodes.sketch.import_sketch import import_sketch
 from s2s_graph.errors import InputError, PipelineError
 from s2s_graph.node import node
@@ -67,6 +68,8 @@ def cassie_pipeline() -> Pipeline:
             node(evaluate_cassie_structure, inputs=["curve_network", "patches", "graph_file", "raw_file"],
                  outputs="cassie_structure"),
             node(cassie_scores, inputs=["cassie_evaluation", "cassie_structure"], outputs="cassie_scores", fan_in=True),
+            # how much of the input the network keeps: on CASSIE's neatened curves, every sample should be on a curve
+            node(sample_coverage, inputs=["sketch", "curve_network"], outputs="sample_coverage"),
         ],
         sources=["sketch_file", "sketch_name", "graph_file", "raw_file", "classifier"],
     )

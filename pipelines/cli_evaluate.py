@@ -173,9 +173,30 @@ def evaluate(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, bytes]
     return report, evaluation_plots(report), tables
 
 
+def cmd_identity(args: argparse.Namespace) -> int:
+    """``s2s evaluate --identity``: the identity suite, written to ``-o`` as identity.md / identity.json."""
+    from nodes.report.identity_markdown import identity_markdown
+
+    from .cli_identity import identity_report
+
+    started = time.perf_counter()
+    report = identity_report(args, progress=not args.json)
+    out = Path(args.output)
+    out.mkdir(parents=True, exist_ok=True)
+    markdown = identity_markdown(report)
+    (out / "identity.md").write_text(markdown)
+    (out / "identity.json").write_text(json.dumps(report, indent=2))
+    print(f"s2s: wrote {out / 'identity.md'} and {out / 'identity.json'} in {time.perf_counter() - started:.1f} s",
+          file=sys.stderr)
+    print(json.dumps(report, indent=2) if args.json else markdown)
+    return 0
+
+
 def cmd_evaluate(args: argparse.Namespace) -> int:
     from nodes.report.evaluation_markdown import evaluation_markdown
 
+    if args.identity:
+        return cmd_identity(args)
     started = time.perf_counter()
     report, plots, classifier_tables = evaluate(args)
     out = Path(args.output)
@@ -201,6 +222,9 @@ def add_evaluate_command(sub: Any, common: Callable[..., None]) -> None:
     p.add_argument("--cassie", default=str(CASSIE_DEFAULT), help="the cassie-sample folder (skipped when absent)")
     p.add_argument("--cassie-tuning", default=str(CASSIE_TUNING),
                    help="the CASSIE tuning set (skipped when absent)")
+    p.add_argument("--identity", action="store_true",
+                   help="the identity suite instead: the dataset's GT edges drawn as exact strokes, and the CASSIE "
+                        "tuning set's neatened curves, reconstructed (identity.md / identity.json)")
     p.set_defaults(func=cmd_evaluate)
 
 

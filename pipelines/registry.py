@@ -13,6 +13,7 @@ JOBS: dict[str, str] = {
     "dataset": "pipelines.dataset:dataset_job",
     "cassie": "pipelines.cassie:cassie_job",
     "calibrate": "pipelines.calibrate:calibrate_job",
+    "identity": "pipelines.identity:identity_job",
     "reconstruct": "pipelines.reconstruct:reconstruct_job",
     "reconstruct-dataset": "pipelines.reconstruct:reconstruct_dataset_job",
     "toy": "pipelines.toy:toy_job",

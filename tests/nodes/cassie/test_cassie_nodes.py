@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from nodes.cassie.all_shape_types import all_shape_types
+from nodes.classify.all_shape_types import all_shape_types
 from nodes.cassie.cassie_scores import cassie_scores
 from nodes.cassie.evaluate_cassie import evaluate_cassie
 from nodes.network.cluster_shape_strokes import cluster_shape_strokes
@@ -30,12 +30,6 @@ def stages():
     clusters = cluster_shape_strokes(strokes)
     network = recover_topology(consolidate_clusters(strokes, clusters))
     return sketch, types, strokes, clusters, network
-
-
-def test_all_shape_types_types_every_stroke_shape(stages):
-    sketch, types, *_ = stages
-    assert types.predicted.tolist() == [1, 1] and types.stroke_id.tolist() == sketch.stroke_id.tolist()
-    assert not types.fallback.any() and types.model == "all strokes Shape"
 
 
 def test_the_corner_of_the_graph_is_recovered(stages):

@@ -1,4 +1,4 @@
-"""Every stroke typed Shape: CASSIE's strokes are all curves (it has no Scribble strokes)."""
+"""Every stroke typed Shape, for sources of curves only (a clean curve network, CASSIE's curves): no classifier."""
 from __future__ import annotations
 
 import numpy as np
@@ -23,4 +23,4 @@ def all_shape_types(sketch: Sketch) -> StrokeTypes:
     n = sketch.n_strokes
     return StrokeTypes(stroke_id=np.asarray(sketch.stroke_id, np.int64).copy(), predicted=np.ones(n, np.int8),
                        p_shape=np.ones(n), fallback=np.zeros(n, bool), model="all strokes Shape", features=(),
-                       fallback_features=(), reason="CASSIE: every stroke is a curve", training_hash="")
+                       fallback_features=(), reason="every stroke is a curve", training_hash="")

@@ -1,7 +1,8 @@
 """Private helpers of :func:`~nodes.network.recover_topology.recover_topology` that join curves
 the paper's connection radius leaves apart: continuations between facing free ends, free ends
-snapped to a junction they point at, merges of curves through smooth degree-2 junctions, and
-short corner pieces of a stroke absorbed into the junction they lead to.
+snapped to a junction they point at, merges of curves through smooth degree-2 junctions,
+short corner pieces of a stroke absorbed into the junction they lead to, and short pieces
+that loop from a junction back to it left out.
 Written by hand: no library edits a curve network.
 """
 from __future__ import annotations
@@ -123,6 +124,20 @@ def absorb_corner_hooks(pieces, ends, polylines, sampled, strokes, limit: np.nda
                 break
     rows = np.flatnonzero(~gone)
     return [pieces[k] for k in rows], [tuple(ends[k]) for k in rows], [polylines[k] for k in rows]
+
+
+def drop_junction_loops(pieces, ends, polylines, sampled, limit: np.ndarray):
+    """Pieces, end nodes and polylines without the short pieces that start and end at one junction.
+
+    A piece of curve c whose two ends are one junction node and whose arc length is under
+    ``limit[c]`` is the stretch of a curve between two of its connections that the "must
+    meet" graph put in one junction (two nearby curves it crosses that are joined to each
+    other): it lies under the junction, not beside it, and is left out; the curve's
+    neighbouring pieces still end there.
+    """
+    keep = [row for row, (c, ua, ub, *_) in enumerate(pieces)
+            if ends[row][0] != ends[row][1] or float(sampled.s_at(c, ub) - sampled.s_at(c, ua)) >= limit[c]]
+    return [pieces[k] for k in keep], [ends[k] for k in keep], [polylines[k] for k in keep]
 
 
 def merge_chains(pieces, ends, kinds, sampled, angle: float) -> list[list[tuple[int, bool]]]:

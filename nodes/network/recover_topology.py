@@ -12,6 +12,7 @@ from s2s_graph.artifacts import Ragged
 from ._joins import (
     absorb_corner_hooks,
     continuations,
+    drop_junction_loops,
     fit_chain,
     merge_chains,
     reach_free_ends,
@@ -47,6 +48,7 @@ def recover_topology(
     reach_parallel: float = np.pi / 6,
     corner_hook_length: float = 6.0,
     split_merge_scale: float = 1.0,
+    junction_loop_scale: float = 3.0,
 ) -> CurveNetwork:
     """Join curves that nearly meet at junctions, split curves at T-junctions, refit them.
 
@@ -127,6 +129,14 @@ def recover_topology(
     polyline by more than half its width (a bend that 4 control points cannot follow).
     Our addition; a square's corners (degree 2, turning 90°) stay nodes.
 
+    **Junction loops.** A piece whose two ends are the same junction and whose arc length
+    is under ``junction_loop_scale`` × its width is left out: the stretch of a curve between
+    two of its connections (or a connection and its cut end) that the "must meet" graph put
+    in one junction, as where a curve crosses two curves joined to each other. It lies under
+    the junction rather than around a face, and left in it would be a closed curve of a few
+    millimetres and two more curve ends at the junction. The curve's other pieces still end
+    there. Our addition.
+
     **Corner hooks.** A stroke cut at a corner (``preprocess_shape_strokes``) whose short
     end piece, under ``corner_hook_length`` × its width, runs from that corner to a junction
     of three or more curve ends is a hooked end, not two edges: the piece is left out and the
@@ -196,6 +206,11 @@ def recover_topology(
         Our choice: the ends of two curves meeting a curve that far apart touch under the ink;
         farther apart they are two junctions, as where a curve crosses two others drawn close
         together (the connection radius, 1.5, merged such junctions in real sketches).
+    junction_loop_scale : float, default 3.0
+        Pieces that start and end at one junction and are shorter than this × their width
+        are left out (see **Junction loops**), >= 0 (0: never). Our choice: most such loops in
+        real sketches are under 3 widths long, the closed strokes people draw (a lamp's rim)
+        many times that; 2, 3, 5 and 10 measured alike on the CASSIE tuning sketches.
     corner_hook_length : float, default 6.0
         Corner pieces shorter than this × their width that lead to a junction are absorbed
         into it (see **Corner hooks**), >= 0 (0: never). Our choice: about the length of the
@@ -231,6 +246,8 @@ def recover_topology(
         raise ValueError(f"expected min_spur_length >= 0, got {min_spur_length}")
     if not (np.isfinite(split_merge_scale) and split_merge_scale >= 0):
         raise ValueError(f"expected split_merge_scale >= 0, got {split_merge_scale}")
+    if not (np.isfinite(junction_loop_scale) and junction_loop_scale >= 0):
+        raise ValueError(f"expected junction_loop_scale >= 0, got {junction_loop_scale}")
     if not (np.isfinite(corner_hook_length) and corner_hook_length >= 0):
         raise ValueError(f"expected corner_hook_length >= 0, got {corner_hook_length}")
     if not (np.isfinite(continuation_scale) and continuation_scale >= 0):
@@ -274,7 +291,7 @@ def recover_topology(
                 continuation_scale=continuation_scale, continuation_angle=continuation_angle,
                 snap_scale=snap_scale, snap_angle=snap_angle, reach_scale=reach_scale, reach_angle=reach_angle,
                 reach_parallel=reach_parallel, corner_hook_length=corner_hook_length,
-                split_merge_scale=split_merge_scale,
+                split_merge_scale=split_merge_scale, junction_loop_scale=junction_loop_scale,
             )
             return dataclasses.replace(network, dropped=dropped)
 
@@ -385,6 +402,8 @@ def recover_topology(
         k1 = half + int(np.argmin(np.linalg.norm(points[half:] - end, axis=1))) if constrained[sb] else n - 1
         polylines.append(points[k0 : k1 + 1])
     ends = [(int(node_of_slot[sa]), int(node_of_slot[sb])) for _, _, _, sa, sb in pieces]
+    if junction_loop_scale > 0:
+        pieces, ends, polylines = drop_junction_loops(pieces, ends, polylines, sampled, junction_loop_scale * width)
     if corner_hook_length > 0:
         pieces, ends, polylines = absorb_corner_hooks(pieces, ends, polylines, sampled, curves.strokes,
                                                       corner_hook_length * width)

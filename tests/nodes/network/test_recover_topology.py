@@ -386,6 +386,26 @@ def test_deterministic_and_does_not_mutate_its_input():
     _assert_ends_on_nodes(first)
 
 
+def _crossing_pair_over_a_line() -> list[np.ndarray]:
+    """A line along x crossed at x = ∓4 mm (8 mm = 1.6 W apart) by two lines that cross each
+    other 2 mm above it: the three connections make one junction holding both splits of the line."""
+    return [_seg([-0.2, 0, 0], [0.2, 0, 0]), _seg([-0.204, -0.1, 0], [0.196, 0.1, 0]),
+            _seg([0.204, -0.1, 0], [-0.196, 0.1, 0])]
+
+
+@pytest.mark.parametrize(("scale", "loops"), [(0.0, 1), (1.0, 1), (3.0, 0)])
+def test_a_piece_looping_at_one_junction_is_left_out_when_shorter_than_junction_loop_scale(scale, loops):
+    net = recover_topology(_curves(_crossing_pair_over_a_line()), junction_loop_scale=scale)
+    own_loops = int(np.sum(net.curve_nodes[:, 0] == net.curve_nodes[:, 1]))
+    assert own_loops == loops and net.n_curves == 6 + loops
+    junction = int(np.flatnonzero(net.node_kind == JUNCTION)[0])
+    assert np.sum(net.node_kind == JUNCTION) == 1 and _degree(net)[junction] == 6 + 2 * loops
+    # The line's two outer pieces still end at the junction.
+    line = [c for c in range(net.n_curves) if 0 in net.strokes[c] and net.curve_nodes[c, 0] != net.curve_nodes[c, 1]]
+    assert len(line) == 2 and all(junction in net.curve_nodes[c] for c in line)
+    _assert_ends_on_nodes(net)
+
+
 def test_n_control_points_sets_the_output_spline_size():
     net = recover_topology(_mixed(), n_control_points=7)
     assert np.all(net.control_points.lengths() == 7) and np.all(net.knots.lengths() == 11)
@@ -415,6 +435,8 @@ def test_n_control_points_sets_the_output_spline_size():
     ({"reach_scale": -1.0}, "expected reach_scale >= 0"),
     ({"reach_angle": 4.0}, r"expected reach_angle in \[0, pi\]"),
     ({"reach_parallel": 2.0}, r"expected reach_parallel in \[0, pi/2\]"),
+    ({"junction_loop_scale": -1.0}, r"expected junction_loop_scale >= 0, got -1.0"),
+    ({"junction_loop_scale": float("nan")}, r"expected junction_loop_scale >= 0, got nan"),
 ])
 def test_invalid_parameters_are_rejected(kwargs, match):
     with pytest.raises(ValueError, match=match):

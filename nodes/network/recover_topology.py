@@ -192,9 +192,7 @@ def recover_topology(
         junction, radians in (0, π].
     reach_scale : float, default 4.0
         A free end reaches another curve within this × the thinner width (see **Reach**);
-        values not above ``radius_scale`` turn it off. On the CASSIE tuning sketches, whose
-        sketch graphs leave some ends 2.5–4 widths short of a curve free, 2.5 matches more of
-        their nodes and segments (their patches alike) and the simulated dataset's edges fewer.
+        values not above ``radius_scale`` turn it off.
     reach_angle : float, default π / 2
         Largest angle between the end's outward tangent and the direction to the reached
         sample, radians in [0, π] (0: off). π / 2: anything in front of the end (hooked or

@@ -8,10 +8,10 @@ Written by hand: no library edits a curve network.
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import BSpline
 from scipy.spatial import cKDTree
 
-from ._junctions import fit_pinned
+from ._junctions import fit_pinned_within
+from ._splines import fit_gap
 from .curve_network import JUNCTION
 
 
@@ -201,9 +201,12 @@ def merge_chains(pieces, ends, kinds, sampled, angle: float) -> list[list[tuple[
     return chains
 
 
-def fit_chain(chain, ends, polylines, positions, pieces, spacing, width, curves, knot_vector):
-    """(start node, end node, control points, width, stroke ids) of the curve through *chain*,
-    or None when a chain of several pieces cannot be followed within half its width."""
+def fit_chain(chain, ends, polylines, positions, pieces, spacing, width, curves, *, n_control: int,
+              max_fit_error: float, max_control: int):
+    """(start node, end node, knots, control points, width, stroke ids) of the curve through
+    *chain* (control points added up to *max_control* until it lies within *max_fit_error* ×
+    its width of the pieces, see ``fit_pinned_within``), or None when a chain of several pieces
+    still cannot be followed within half its width."""
     parts, nodes = [], []
     for row, reverse in chain:
         a, b = ends[row]
@@ -217,17 +220,15 @@ def fit_chain(chain, ends, polylines, positions, pieces, spacing, width, curves,
     w = float(width[pieces[rows[0]][0]]) if len(chain) == 1 else \
         float(np.average(width[[pieces[r][0] for r in rows]], weights=np.maximum(lengths, 1e-300)))
     h = float(min(spacing[pieces[r][0]] for r in rows))
-    control = fit_pinned(path[1:-1], positions[start], positions[end], knot_vector, h)
-    if len(chain) > 1:
-        fitted = BSpline(knot_vector, control, 3)(np.linspace(0.0, 1.0, max(4 * len(path), 64)))
-        gap, _ = cKDTree(fitted).query(path)
-        if float(gap.max()) > 0.5 * w:
-            return None
+    knots, control = fit_pinned_within(path[1:-1], positions[start], positions[end], h, n_control=n_control,
+                                       max_error=max_fit_error * w, max_control=max_control)
+    if len(chain) > 1 and fit_gap(knots, control, path) > 0.5 * w:
+        return None
     if len(chain) == 1:
         strokes = np.asarray(curves.strokes[pieces[rows[0]][0]], np.int64).copy()
     else:
         strokes = np.unique(np.concatenate([np.asarray(curves.strokes[pieces[r][0]], np.int64) for r in rows]))
-    return start, end, control, w, strokes
+    return start, end, knots, control, w, strokes
 
 
 def reach_free_ends(sampled, width: np.ndarray, pairs: np.ndarray, samples: np.ndarray, threshold: np.ndarray,

@@ -10,6 +10,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import BSpline
 from scipy.optimize import minimize
+
+from ._splines import grow_fit
 from scipy.spatial import cKDTree
 
 #: Smoothing of the plain norm, sqrt(‖·‖² + ε²), in units of the junction's width.
@@ -149,6 +151,20 @@ def junction_point(points: np.ndarray, tangents: np.ndarray, scale: float, regul
 
 def clamped_knots(n_control_points: int) -> np.ndarray:
     return np.concatenate([np.zeros(3), np.linspace(0.0, 1.0, n_control_points - 2), np.ones(3)])
+
+
+def fit_pinned_within(polyline: np.ndarray, start: np.ndarray, end: np.ndarray, spacing: float, *,
+                      n_control: int, max_error: float, max_control: int) -> tuple[np.ndarray, np.ndarray]:
+    """(knots, control points) of :func:`fit_pinned` with as few control points as
+    :func:`~nodes.network._splines.grow_fit` needs to lie within *max_error* (metres) of every
+    point of ``[start, *polyline, end]``; *max_error* 0 keeps *n_control* (the paper's count)."""
+    path = np.concatenate([start[None], polyline, end[None]])
+
+    def fit_with(n: int) -> tuple[np.ndarray, np.ndarray]:
+        knots = clamped_knots(n)
+        return knots, fit_pinned(polyline, start, end, knots, spacing)
+
+    return grow_fit(fit_with, path, n_control=n_control, max_control=max_control, max_error=max_error)
 
 
 def fit_pinned(polyline: np.ndarray, start: np.ndarray, end: np.ndarray, knots: np.ndarray,

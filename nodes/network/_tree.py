@@ -154,6 +154,14 @@ def order_piece(tree: sparse.csr_matrix, piece: Piece, points: np.ndarray, radiu
     path) fail when over-sketched strokes stay apart after thinning: the tree of such a
     "ladder" runs out along one strand and back along another, its diameter is that U,
     and the order along it folds back on itself.
+
+    A closed loop (a circle, a rounded outline drawn round to its start) has no far ends in
+    the near graph: its two farthest vertices are opposite each other and each half would be
+    a spur of the other. A piece without junctions is read as closed when the two ends of its
+    tree's diameter path lie within ``radius`` of each other, the path is longer than
+    :data:`CLOSED_MIN_LENGTH` radii and almost no vertex lies near another one far from it
+    along the tree (unlike a ladder, whose strands lie beside each other all along); its
+    vertices are then ordered along the tree from one end of that path to the other.
     """
     vertices = piece.vertices
     if len(vertices) == 1:
@@ -169,6 +177,9 @@ def order_piece(tree: sparse.csr_matrix, piece: Piece, points: np.ndarray, radiu
         near = local.maximum(near_pairs) if local.nnz else near_pairs
     index = {int(g): k for k, g in enumerate(vertices)}
     js = [index[j] for j in piece.junctions]
+    loop = None if js else _closed_loop(local, p, pairs, radius)
+    if loop is not None:
+        return vertices[loop]
     if len(js) >= 2:
         start, end = js[0], js[1]
     else:
@@ -187,6 +198,32 @@ def order_piece(tree: sparse.csr_matrix, piece: Piece, points: np.ndarray, radiu
     u[start], u[end] = -1.0, 2.0  # the ends stay the ends
     order = np.argsort(u, kind="stable")
     return vertices[order[keep[order]]]
+
+
+#: Shortest diameter path, in radii, of a piece read as a closed loop (a short blob is no loop).
+CLOSED_MIN_LENGTH = 8.0
+#: Largest share of a closed loop's vertices lying near a vertex far from them along the tree.
+_CLOSED_MAX_OVERLAP = 0.1
+
+
+def _closed_loop(tree: sparse.csr_matrix, p: np.ndarray, pairs: np.ndarray, radius: float) -> np.ndarray | None:
+    """Local indices of a closed piece in order along its tree (see :func:`order_piece`), or None."""
+    first = int(np.argmax(_finite(dijkstra(tree, directed=False, indices=0))))
+    along = dijkstra(tree, directed=False, indices=first)
+    last = int(np.argmax(_finite(along)))
+    length = float(along[last])
+    if not np.isfinite(length) or length < CLOSED_MIN_LENGTH * radius or \
+            np.linalg.norm(p[first] - p[last]) > radius:
+        return None
+    if len(pairs):
+        a, b = along[pairs[:, 0]], along[pairs[:, 1]]
+        far = np.abs(a - b) > 3.0 * radius
+        seam = np.minimum(a, b) < 2.0 * radius  # pairs across the seam, where the loop closes
+        seam &= np.maximum(a, b) > length - 2.0 * radius
+        overlapping = np.unique(pairs[far & ~seam])
+        if len(overlapping) > _CLOSED_MAX_OVERLAP * len(p):
+            return None
+    return np.argsort(np.where(np.isfinite(along), along, np.inf), kind="stable")
 
 
 def _finite(distance: np.ndarray) -> np.ndarray:

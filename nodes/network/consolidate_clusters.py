@@ -8,6 +8,7 @@ from scipy.spatial import cKDTree
 from s2s_graph.artifacts import Ragged
 
 from ._mls import emst, mls_thin, tree_neighbourhoods
+from ._splines import grow_fit
 from ._tree import order_piece, split_at_junctions
 from .edge_curves import EdgeCurves
 from .preprocessed_strokes import PreprocessedStrokes
@@ -41,6 +42,10 @@ def consolidate_clusters(
     mls_reach_scale: float = 3.0,
     parameter_corrections: int = 3,
     max_cell_points: int = 16,
+    max_fit_error: float = 0.5,
+    max_control_points: int = 64,
+    fit_quantile: float = 0.95,
+    min_knot_span: float = 5.0,
 ) -> EdgeCurves:
     """One cubic B-spline per bifurcation-free part of every Shape cluster.
 
@@ -92,6 +97,16 @@ def consolidate_clusters(
     parameters for it (or the system is singular), it falls back to fewer control points
     (down to 4, a single cubic Bézier segment), and with fewer than 4 distinct points to the
     straight line through the two ends (4 evenly spaced collinear control points).
+    One cubic with the paper's 4 control points cannot follow a long or rounded part (a
+    circle, a rounded corner, a helix): the count grows by half, up to ``max_control_points``
+    and while each round cuts the gap by a quarter or more (beyond, what is left is scatter),
+    until the fitted curve lies within ``max_fit_error`` × the cluster's mean inkWidth of all its
+    ordered points but the farthest ``1 − fit_quantile`` of them (``max_fit_error=0``: always
+    ``n_control_points``): the remnants of a spur or a lone strand the thinning left are not
+    the curve, and chasing them would bend it. Nor may a knot span get shorter than
+    ``min_knot_span`` inkWidths of the part's length: the ordered points of over-sketched
+    strands the thinning left apart zig-zag between them at about a width, and a spline with
+    knots that close would follow the zig-zag.
     Then ``parameter_corrections`` rounds of parameter correction (Hoschek 1988): every point
     takes the parameter of its closest point on the fitted curve extrapolated by a quarter
     of its parameter range at each end (nearest of :data:`_PROJECTION_SAMPLES` samples
@@ -127,7 +142,16 @@ def consolidate_clusters(
     bifurcation_ratio : float, default 0.05
         T_min / T_max threshold for a Y-junction, in (0, 1) (the paper's 0.05).
     n_control_points : int, default 4
-        Control points of each curve, >= 4 (the paper's 4).
+        Fewest control points of each curve, >= 4 (the paper's 4).
+    max_fit_error : float, default 0.5
+        Largest distance a curve may keep from its ordered points, × the cluster's mean
+        inkWidth, >= 0 (0: every curve has ``n_control_points``).
+    max_control_points : int, default 64
+        Most control points of a curve, >= ``n_control_points``.
+    fit_quantile : float, default 0.95
+        Share of a curve's ordered points that must lie within ``max_fit_error``, in (0, 1].
+    min_knot_span : float, default 5.0
+        Shortest knot span the count may reach, inkWidths of arc length, > 0.
     mls_iterations : int, default 3
         Maximum number of MLS passes (Lee: 2–5), >= 1.
     mls_tolerance : float, default 0.01
@@ -162,6 +186,16 @@ def consolidate_clusters(
     if isinstance(parameter_corrections, bool) or not isinstance(parameter_corrections, (int, np.integer)) \
             or parameter_corrections < 0:
         raise ValueError(f"expected integer parameter_corrections >= 0, got {parameter_corrections!r}")
+    if not (np.isfinite(min_knot_span) and min_knot_span > 0):
+        raise ValueError(f"expected min_knot_span > 0, got {min_knot_span}")
+    if not (np.isfinite(fit_quantile) and 0 < fit_quantile <= 1):
+        raise ValueError(f"expected fit_quantile in (0, 1], got {fit_quantile}")
+    if not (np.isfinite(max_fit_error) and max_fit_error >= 0):
+        raise ValueError(f"expected max_fit_error >= 0, got {max_fit_error}")
+    if isinstance(max_control_points, bool) or not isinstance(max_control_points, (int, np.integer)) or \
+            max_control_points < n_control_points:
+        raise ValueError(f"expected an integer max_control_points >= n_control_points ({n_control_points}), got "
+                         f"{max_control_points!r}")
     if isinstance(max_cell_points, bool) or not isinstance(max_cell_points, (int, np.integer)) or max_cell_points < 0:
         raise ValueError(f"expected integer max_cell_points >= 0, got {max_cell_points!r}")
     m = strokes.n_strokes
@@ -222,7 +256,11 @@ def consolidate_clusters(
             chain = p[ordered]
             if np.dot(drawn, chain[-1] - chain[0]) < 0:
                 chain = chain[::-1]
-            knots, control = _fit(chain, n_control_points, parameter_corrections)
+            ink = h / thickness_scale
+            most = min(max_control_points, max(n_control_points, _DEGREE + int(_length(chain) / (min_knot_span * ink))))
+            knots, control = grow_fit(lambda n: _fit(chain, n, parameter_corrections), chain,
+                                      n_control=n_control_points, max_control=most, max_error=max_fit_error * ink,
+                                      quantile=fit_quantile)
             out_cluster.append(k)
             out_knots.append(knots)
             out_control.append(control)
@@ -306,6 +344,10 @@ def _piece_strokes(pieces, stroke_of_point: np.ndarray, member_strokes: np.ndarr
         chosen = member_strokes[(winner == i) & (votes[i] > 0)]
         out.append(chosen if chosen.size else member_strokes[votes[i] > 0])
     return out
+
+
+def _length(chain: np.ndarray) -> float:
+    return float(np.linalg.norm(np.diff(chain, axis=0), axis=1).sum())
 
 
 def _fit(chain: np.ndarray, n_control: int, corrections: int) -> tuple[np.ndarray, np.ndarray]:

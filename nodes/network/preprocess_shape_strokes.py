@@ -14,10 +14,10 @@ is not published in detail; the choices below are ours (each also stated where i
   sub-threshold steps) keeps its shape instead of losing whole runs, as a rule on single raw
   steps would. Both endpoints are kept (the kept vertex before the last one goes when it lies
   within a bin of the last), then exact repeats of the previous kept vertex are dropped.
-* **End hooks** — at each end, a vertex *c* with arc ≤ ``hook_length · L`` from that end
-  (L the filtered length) and chord ≥ :data:`_HOOK_MIN_CHORD` · inkWidth from the endpoint is a
+* **End hooks** — at each end, a vertex *c* with arc ≤ ``min(hook_length · L,
+  hook_max_length · inkWidth)`` from that end (L the filtered length) and chord ≥ :data:`_HOOK_MIN_CHORD` · inkWidth from the endpoint is a
   corner candidate; its turning angle is the angle between the end chord (endpoint → c) and
-  the body chord (c → the vertex ``hook_length · L`` of arc further in). The candidate with the
+  the body chord (c → the vertex that arc further in). The candidate with the
   largest angle is the hook's corner when that angle exceeds ``hook_angle``; the vertices
   beyond it are trimmed, so the corner becomes the new endpoint.
 * **Corners** — a stroke is cut at its C0 corners into pieces, each then fitted, resampled
@@ -126,6 +126,7 @@ def preprocess_shape_strokes(
     min_step: float = 0.1,
     hook_length: float = 0.1,
     hook_angle: float = np.pi / 2,
+    hook_max_length: float = 10.0,
     corner_angle: float = np.pi / 5,
     corner_window: float = 2.0,
     min_piece: float = 3.0,
@@ -155,6 +156,11 @@ def preprocess_shape_strokes(
     hook_angle : float, radians
         A hook turns by more than this from the stroke's body, in (0, π]. π / 2 after the notes
         on Fiorentino et al. 2003 (a plain corner of an L-shaped stroke is not trimmed).
+    hook_max_length : float
+        Longest end hook in inkWidths, > 0. Our addition: 10, above the hooks of the
+        simulator's models (up to 9 inkWidths). A tenth of a long curved stroke (a circle, a
+        helix, a rounded outline) turns by more than ``hook_angle`` without any hook, and
+        that tenth would be trimmed as one.
     corner_angle : float, radians
         Cut a stroke where it turns by more than this over ``corner_window`` on either side,
         in (0, π] (π: never). Our choice: π / 5 (36°), below the 90° corners of boxes and the
@@ -216,6 +222,8 @@ def preprocess_shape_strokes(
     _check_corner_parameters(corner_angle, corner_window, min_piece)
     if not (_real(max_chord) and max_chord > 0):
         raise ValueError(f"expected max_chord > 0, got {max_chord!r}")
+    if not (_real(hook_max_length) and hook_max_length > 0):
+        raise ValueError(f"expected hook_max_length > 0, got {hook_max_length!r}")
     if not (_real(spacing_width) and spacing_width >= 0):
         raise ValueError(f"expected spacing_width >= 0, got {spacing_width!r}")
     offsets, positions, width, times = _check_inputs(sketch, types)
@@ -237,7 +245,7 @@ def preprocess_shape_strokes(
     keep = _redundancy_filter(p, owner, min_step * width[shape])
     p, owner = p[keep], owner[keep]
     if hook_length > 0 and len(p):
-        keep = _trim_hooks(p, owner, len(shape), width[shape], hook_length, hook_angle)
+        keep = _trim_hooks(p, owner, len(shape), width[shape], hook_length, hook_angle, hook_max_length)
         p, owner = p[keep], owner[keep]
 
     bounds = np.searchsorted(owner, np.arange(len(shape) + 1))
@@ -361,7 +369,7 @@ def _redundancy_filter(p: np.ndarray, owner: np.ndarray, step: np.ndarray) -> np
 
 
 def _trim_hooks(p: np.ndarray, owner: np.ndarray, n: int, width: np.ndarray, hook_length: float,
-                hook_angle: float) -> np.ndarray:
+                hook_angle: float, hook_max_length: float) -> np.ndarray:
     """(V,) bool: vertices left after trimming an end hook at either end of each stroke."""
     _, arc = stroke_arc(p, owner)
     bounds = np.searchsorted(owner, np.arange(n + 1))
@@ -373,7 +381,7 @@ def _trim_hooks(p: np.ndarray, owner: np.ndarray, n: int, width: np.ndarray, hoo
     # Global non-decreasing arc (strokes one after the other) for one searchsorted over all.
     base = np.concatenate([[0.0], np.cumsum(total)[:-1]])
     glob = arc + base[owner]
-    window = hook_length * total[owner]
+    window = np.minimum(hook_length * total, hook_max_length * width)[owner]
     j = np.arange(len(p))
     lo_cut = f.copy()
     hi_cut = l_.copy()

@@ -19,7 +19,6 @@ from ._joins import (
     snap_free_ends,
 )
 from ._junctions import (
-    clamped_knots,
     find_connections,
     junction_point,
     sample_curves,
@@ -49,6 +48,8 @@ def recover_topology(
     corner_hook_length: float = 6.0,
     split_merge_scale: float = 1.0,
     junction_loop_scale: float = 3.0,
+    max_fit_error: float = 0.5,
+    max_control_points: int = 64,
 ) -> CurveNetwork:
     """Join curves that nearly meet at junctions, split curves at T-junctions, refit them.
 
@@ -113,7 +114,10 @@ def recover_topology(
     points are pinned to the end nodes (a clamped spline interpolates them exactly), the
     interior ones are the linear least-squares fit (the pinned variant of
     ``make_lsq_spline``, solved with the B-spline design matrix). Free ends stay where the
-    input curve ended.
+    input curve ended. One cubic with the paper's 4 control points cannot follow a long or
+    rounded curve (a circle, a rounded corner, a helix), so the count grows (by half each
+    time, up to ``max_control_points``) until the curve lies within ``max_fit_error`` × its
+    width of the polyline it is fitted to (``max_fit_error=0``: always ``n_control_points``).
 
     **Snapping.** After the junction points are placed, a curve end still free joins the
     nearest junction within ``snap_scale`` × its width whose direction is within
@@ -171,7 +175,12 @@ def recover_topology(
         Fraction of a curve's length within which a closest point counts as at the end
         (an assumption, the paper says "sufficiently close"); in [0, 0.5].
     n_control_points : int, default 4
-        Control points of every output curve (>= 4; 4 is one cubic Bézier segment).
+        Fewest control points of an output curve (>= 4; 4 is one cubic Bézier segment, the paper's).
+    max_fit_error : float, default 0.5
+        Largest distance a refitted curve may keep from its polyline, × its width (>= 0; 0:
+        every curve has ``n_control_points``).
+    max_control_points : int, default 64
+        Most control points of an output curve (>= ``n_control_points``).
     regularization : float, default 10.0
         Weight of the pull towards the mean of a junction's end positions, > 0 (see
         **Junctions**). Our choice: measured on real (CASSIE) and simulated sketches against
@@ -246,6 +255,12 @@ def recover_topology(
         raise ValueError(f"expected min_spur_length >= 0, got {min_spur_length}")
     if not (np.isfinite(split_merge_scale) and split_merge_scale >= 0):
         raise ValueError(f"expected split_merge_scale >= 0, got {split_merge_scale}")
+    if not (np.isfinite(max_fit_error) and max_fit_error >= 0):
+        raise ValueError(f"expected max_fit_error >= 0, got {max_fit_error}")
+    if isinstance(max_control_points, bool) or not isinstance(max_control_points, (int, np.integer)) or \
+            max_control_points < n_control_points:
+        raise ValueError(f"expected an integer max_control_points >= n_control_points ({n_control_points}), got "
+                         f"{max_control_points!r}")
     if not (np.isfinite(junction_loop_scale) and junction_loop_scale >= 0):
         raise ValueError(f"expected junction_loop_scale >= 0, got {junction_loop_scale}")
     if not (np.isfinite(corner_hook_length) and corner_hook_length >= 0):
@@ -292,6 +307,7 @@ def recover_topology(
                 snap_scale=snap_scale, snap_angle=snap_angle, reach_scale=reach_scale, reach_angle=reach_angle,
                 reach_parallel=reach_parallel, corner_hook_length=corner_hook_length,
                 split_merge_scale=split_merge_scale, junction_loop_scale=junction_loop_scale,
+                max_fit_error=max_fit_error, max_control_points=max_control_points,
             )
             return dataclasses.replace(network, dropped=dropped)
 
@@ -407,13 +423,13 @@ def recover_topology(
     if corner_hook_length > 0:
         pieces, ends, polylines = absorb_corner_hooks(pieces, ends, polylines, sampled, curves.strokes,
                                                       corner_hook_length * width)
-    knot_vector = clamped_knots(n_control_points)
+    fit = {"n_control": n_control_points, "max_fit_error": max_fit_error, "max_control": max_control_points}
     chains = merge_chains(pieces, ends, kinds, sampled, continuation_angle)
-    rows: list[tuple[int, int, np.ndarray, float, np.ndarray]] = []  # start, end, control, width, strokes
+    rows: list[tuple[int, int, np.ndarray, np.ndarray, float, np.ndarray]] = []  # start, end, knots, control, width, strokes
     for chain in chains:
-        fitted = fit_chain(chain, ends, polylines, positions, pieces, spacing, width, curves, knot_vector)
+        fitted = fit_chain(chain, ends, polylines, positions, pieces, spacing, width, curves, **fit)
         if fitted is None:  # the merged curve cannot follow the chain: its pieces stay curves
-            rows.extend(fit_chain([step], ends, polylines, positions, pieces, spacing, width, curves, knot_vector)
+            rows.extend(fit_chain([step], ends, polylines, positions, pieces, spacing, width, curves, **fit)
                         for step in chain)
         else:
             rows.append(fitted)
@@ -426,10 +442,10 @@ def recover_topology(
         node_positions=positions[used],
         node_kind=np.asarray(kinds, np.int8)[used],
         curve_nodes=np.array([[new_id[a], new_id[b]] for a, b, *_ in rows], np.int64).reshape(-1, 2),
-        knots=Ragged.from_list([knot_vector.copy() for _ in rows], dtype=np.float64),
-        control_points=Ragged.from_list([r[2] for r in rows], dtype=np.float64, width=(3,)),
-        width=np.array([r[3] for r in rows], np.float64),
-        strokes=Ragged.from_list([r[4] for r in rows], dtype=np.int64),
+        knots=Ragged.from_list([r[2] for r in rows], dtype=np.float64),
+        control_points=Ragged.from_list([r[3] for r in rows], dtype=np.float64, width=(3,)),
+        width=np.array([r[4] for r in rows], np.float64),
+        strokes=Ragged.from_list([r[5] for r in rows], dtype=np.int64),
     )
 
 

@@ -62,10 +62,11 @@ is not published in detail; the choices below are ours (each also stated where i
   ``spacing`` median inkWidths apart, the search for the other stroke is exact, "about
   parallel" is within :data:`_SPACING_ANGLE`, and at least :data:`_SPACING_MIN_SHARE` of the
   samples must be beside another stroke so: otherwise (curves each drawn once, or no two
-  Shape strokes beside each other) the inkWidth is kept. So is the width of a sketch whose
-  source records none (``present["inkWidth"]`` False): the importers already derived it from
-  the strokes' own spacing (:mod:`nodes.sketch._defaults`), and raising it again would count
-  the imprecision twice.
+  Shape strokes beside each other) the inkWidth is kept. With ``spacing_cap`` > 0 the raised
+  width is at most that share of the median Shape stroke's length. The inkWidth is also kept
+  for a sketch whose source records none (``present["inkWidth"]`` False): the importers
+  already derived it from the strokes' own spacing (:mod:`nodes.sketch._defaults`), and
+  raising it again would count the imprecision twice.
 
 Every step is vectorised over all Shape vertices of the sketch except the spline fit and its
 evaluation: FITPACK (``scipy.interpolate.splprep``) fits one curve per call and a
@@ -135,6 +136,7 @@ def preprocess_shape_strokes(
     min_points: int = 10,
     max_points: int = 1000,
     spacing_width: float = 0.0,
+    spacing_cap: float = 0.0,
 ) -> PreprocessedStrokes:
     """Filter, spline-fit and resample every stroke classified Shape.
 
@@ -194,6 +196,14 @@ def preprocess_shape_strokes(
         them. Strokes drawn as precisely as the paper presumes (spacing under half the
         inkWidth), sketches whose curves are drawn once, and widths the source did not record
         keep their width.
+    spacing_cap : float
+        With ``spacing_width`` > 0, the raised width is at most this multiple of the median
+        arc length of the Shape strokes (their recorded vertices), >= 0 (0: no bound; a
+        recorded inkWidth above it is kept). Default 0. 0.1 is meant with
+        ``spacing_width = 2``: people's strokes stray by about 4 % of their length, so twice
+        the over-sketch spacing is about 8 %; a larger measured spacing comes from strokes of
+        nearby parallel edges (a shelf's boards, a ladder's rungs), and a width that large would
+        join those edges.
 
     Returns
     -------
@@ -218,6 +228,8 @@ def preprocess_shape_strokes(
         raise ValueError(f"expected max_chord > 0, got {max_chord!r}")
     if not (_real(spacing_width) and spacing_width >= 0):
         raise ValueError(f"expected spacing_width >= 0, got {spacing_width!r}")
+    if not (_real(spacing_cap) and spacing_cap >= 0):
+        raise ValueError(f"expected spacing_cap >= 0, got {spacing_cap!r}")
     offsets, positions, width, times = _check_inputs(sketch, types)
     stroke_ids = np.asarray(sketch.stroke_id, dtype=np.int64)
     canvas = None if sketch.canvas_id is None else np.asarray(sketch.canvas_id, dtype=np.int64)
@@ -230,7 +242,7 @@ def preprocess_shape_strokes(
     t = None if times is None else times[rows]
     owner = np.repeat(np.arange(len(shape)), counts)  # rank (among Shape strokes) of each vertex
     if sketch.present.get("inkWidth", True):
-        width = _effective_width(width, shape, counts, p, spacing_width, spacing)
+        width = _effective_width(width, shape, counts, p, spacing_width, spacing, spacing_cap)
 
     keep = _time_filter(t, owner, counts) if t is not None else np.ones(len(p), bool)
     p, owner = p[keep], owner[keep]
@@ -290,17 +302,24 @@ def preprocess_shape_strokes(
 
 
 def _effective_width(width: np.ndarray, shape: np.ndarray, counts: np.ndarray, p: np.ndarray,
-                     spacing_width: float, step: float) -> np.ndarray:
+                     spacing_width: float, step: float, cap: float) -> np.ndarray:
     """Widths (n,) metres of all strokes, the Shape strokes' raised to at least
-    ``spacing_width`` × the spacing of their vertices *p* (module docstring)."""
+    ``spacing_width`` × the spacing of their vertices *p*, that raise bounded by ``cap`` ×
+    their median length when ``cap`` > 0 (module docstring)."""
     if spacing_width == 0 or len(shape) < 2:
         return width
     spacing = stroke_spacing(np.concatenate([[0], np.cumsum(counts)]), p, step=step * float(np.median(width[shape])),
                              neighbours=None, max_angle=_SPACING_ANGLE, min_share=_SPACING_MIN_SHARE)
     if spacing is None:
         return width
+    raised = spacing_width * spacing
+    if cap > 0:
+        owner = np.repeat(np.arange(len(shape)), counts)
+        step_length = np.linalg.norm(np.diff(p, axis=0), axis=1)[owner[1:] == owner[:-1]]
+        lengths = np.bincount(owner[1:][owner[1:] == owner[:-1]], weights=step_length, minlength=len(shape))
+        raised = min(raised, cap * float(np.median(lengths)))
     width = width.copy()
-    width[shape] = np.maximum(width[shape], spacing_width * spacing)
+    width[shape] = np.maximum(width[shape], raised)
     return width
 
 

@@ -382,6 +382,15 @@ def test_the_default_is_the_ink_width_and_two_spacings_widen_imprecise_strokes()
     np.testing.assert_array_equal(run(_over_sketched(0.008), spacing_width=2.0).width, W)
 
 
+def test_spacing_cap_bounds_the_raised_width_by_a_share_of_the_median_stroke_length():
+    # 2 × the 0.06 m spacing is 0.12 m; the strokes are 1 m long: a cap of 0.1 gives 0.1 m
+    np.testing.assert_allclose(run(_over_sketched(0.06), spacing_width=2.0, spacing_cap=0.1).width, 0.1)
+    # a cap above the raised width changes nothing
+    np.testing.assert_allclose(run(_over_sketched(0.06), spacing_width=2.0, spacing_cap=0.5).width, 0.12)
+    # a cap under the inkWidth keeps the inkWidth (the width is never lowered)
+    np.testing.assert_array_equal(run(_over_sketched(0.06), spacing_width=2.0, spacing_cap=0.001).width, W)
+
+
 def test_spacing_width_measures_only_the_shape_strokes():
     # a Scribble stroke 0.01 m from the first stroke does not count
     strokes = [*_over_sketched(0.06), line([0, 0.01, 0], [1, 0.01, 0], 50)]
@@ -440,6 +449,8 @@ def _sketch() -> Sketch:
         ({"spacing_width": float("inf")}, "expected spacing_width >= 0"),
         ({"spacing_width": None}, "expected spacing_width >= 0"),
         ({"spacing_width": True}, "expected spacing_width >= 0"),
+        ({"spacing_cap": -0.1}, "expected spacing_cap >= 0"),
+        ({"spacing_cap": float("nan")}, "expected spacing_cap >= 0"),
     ],
 )
 def test_invalid_parameters(kwargs, match):

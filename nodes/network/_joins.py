@@ -1,13 +1,16 @@
 """Private helpers of :func:`~nodes.network.recover_topology.recover_topology` that join curves
 the paper's connection radius leaves apart: continuations between facing free ends, free ends
-snapped to a junction they point at, merges of curves through smooth degree-2 junctions, and
-short corner pieces of a stroke absorbed into the junction they lead to.
+snapped to a junction they point at, merges of curves through smooth degree-2 junctions,
+short corner pieces of a stroke absorbed into the junction they lead to, and short links
+between junctions collapsed.
 Written by hand: no library edits a curve network.
 """
 from __future__ import annotations
 
 import numpy as np
+from scipy import sparse
 from scipy.interpolate import BSpline
+from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 from ._junctions import fit_pinned
@@ -268,3 +271,51 @@ def reach_free_ends(sampled, width: np.ndarray, pairs: np.ndarray, samples: np.n
     if not new_pairs:
         return np.zeros((0, 2), np.int64), np.zeros((0, 2), np.int64)
     return np.array(new_pairs, np.int64), np.array(new_samples, np.int64)
+
+
+def collapse_short_links(pieces, ends, polylines, positions, kinds, terms, width: np.ndarray, scale: float,
+                         place) -> tuple[list, list, list]:
+    """Pieces, end nodes and polylines after collapsing the short links between junctions.
+
+    A piece between two different junctions whose length (its polyline with the segments to
+    its end nodes) is under ``scale × w_c`` (c its curve) is one junction drawn with ends
+    that missed each other: it is left out and its two junctions become one (connected
+    components over such pieces, ``scipy.sparse.csgraph``), placed again by *place* over
+    the union of their ends' *terms*. A piece from a junction to a free end under that
+    length at a junction of three or more pieces (counting it, not the collapsed links) is an
+    overshoot stub and is left out too. Updates *positions* and *terms* in place.
+    """
+    ends = [tuple(e) for e in ends]
+    n_nodes = len(kinds)
+    junction = np.asarray(kinds) == JUNCTION
+    lengths = np.array([_path_length(positions[a], polylines[k], positions[b]) for k, (a, b) in enumerate(ends)])
+    limit = scale * np.array([float(width[p[0]]) for p in pieces])
+    link = np.array([a != b and junction[a] and junction[b] for a, b in ends], bool) & (lengths < limit)
+    rows = np.flatnonzero(link)
+    graph = sparse.csr_matrix((np.ones(len(rows)), ([ends[k][0] for k in rows], [ends[k][1] for k in rows])),
+                              shape=(n_nodes, n_nodes))
+    _, component = connected_components(graph, directed=False)
+    _, lowest = np.unique(component, return_index=True)  # components are numbered 0.. in node order
+    new = lowest[component]
+    for node in np.flatnonzero(new != np.arange(n_nodes)):
+        terms[new[node]].extend(terms[node])
+    for node in np.unique(new[[ends[k][0] for k in rows]]).tolist():
+        place(int(node))
+    degree = np.zeros(n_nodes, np.int64)
+    ends = [(int(new[a]), int(new[b])) for a, b in ends]
+    for k, (a, b) in enumerate(ends):
+        if not link[k]:
+            degree[a] += 1
+            degree[b] += 1
+    keep = ~link
+    for k, (a, b) in enumerate(ends):
+        if keep[k] and lengths[k] < limit[k] and junction[a] != junction[b] and degree[a if junction[a] else b] >= 3:
+            keep[k] = False  # an overshoot stub
+    rows = np.flatnonzero(keep)
+    return [pieces[k] for k in rows], [ends[k] for k in rows], [polylines[k] for k in rows]
+
+
+def _path_length(start: np.ndarray, polyline: np.ndarray, end: np.ndarray) -> float:
+    path = np.concatenate([start[None], polyline, end[None]])
+    return float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+

@@ -11,6 +11,7 @@ from s2s_graph.artifacts import Ragged
 
 from ._joins import (
     absorb_corner_hooks,
+    collapse_short_links,
     continuations,
     fit_chain,
     merge_chains,
@@ -47,6 +48,7 @@ def recover_topology(
     reach_parallel: float = np.pi / 6,
     corner_hook_length: float = 6.0,
     split_merge_scale: float = 1.0,
+    link_scale: float = 0.0,
 ) -> CurveNetwork:
     """Join curves that nearly meet at junctions, split curves at T-junctions, refit them.
 
@@ -134,6 +136,18 @@ def recover_topology(
     no node. Our addition: the corner cut sees a turn over 2 widths, and hand-drawn ends bend
     as they reach the curve they meet; the hook filter catches only turns beyond 90°.
 
+    **Short links.** With ``link_scale`` > 0, a piece between two different junctions
+    shorter than ``link_scale`` × its width (its polyline with the segments to the two
+    junction points) is left out and the junctions it links become one, placed again as
+    above over all their ends (chained links merge all their junctions), and a piece from a
+    junction of three or more pieces to a free end shorter than that is left out (an
+    overshoot stub); then the merges below. Our addition, for strokes whose ends miss a
+    common vertex by more than the connection radius: each lands on a different curve or
+    at a different point of one, and the vertex becomes several junctions linked by short
+    pieces, with the overshooting ends as stubs. Meant with the effective width of
+    ``preprocess_shape_strokes(spacing_width=…)``, which measures the drawing's imprecision;
+    with the inkWidth, links of a few widths are mostly real short edges.
+
     **Marks.** A curve without any connection and shorter than ``min_isolated_length`` ×
     its width is left out of the network (listed in ``dropped``): a dot, tick or hatch
     the classifier called Shape (it knows only Shape and Scribble), not an edge. So is a
@@ -214,6 +228,11 @@ def recover_topology(
         (CASSIE's lamps and shoes at about 1 cm widths) edges of 5–10 widths ending in the
         air are real; 10 dropped them.
 
+    link_scale : float, default 0.0
+        Pieces between two junctions shorter than this × their width collapse into one
+        junction, and stubs to a free end shorter than it are left out (see **Short links**),
+        >= 0 (0: never). 2 is meant with ``preprocess_shape_strokes(spacing_width=2)``.
+
     Returns
     -------
     CurveNetwork
@@ -247,6 +266,8 @@ def recover_topology(
         raise ValueError(f"expected reach_angle in [0, pi], got {reach_angle}")
     if not (np.isfinite(reach_parallel) and 0 <= reach_parallel <= np.pi / 2):
         raise ValueError(f"expected reach_parallel in [0, pi/2], got {reach_parallel}")
+    if not (np.isfinite(link_scale) and link_scale >= 0):
+        raise ValueError(f"expected link_scale >= 0, got {link_scale}")
     c_count = curves.n_curves
     width = np.asarray(curves.width, dtype=np.float64)
     if not np.all(np.isfinite(width) & (width > 0)):
@@ -274,7 +295,7 @@ def recover_topology(
                 continuation_scale=continuation_scale, continuation_angle=continuation_angle,
                 snap_scale=snap_scale, snap_angle=snap_angle, reach_scale=reach_scale, reach_angle=reach_angle,
                 reach_parallel=reach_parallel, corner_hook_length=corner_hook_length,
-                split_merge_scale=split_merge_scale,
+                split_merge_scale=split_merge_scale, link_scale=link_scale,
             )
             return dataclasses.replace(network, dropped=dropped)
 
@@ -388,6 +409,9 @@ def recover_topology(
     if corner_hook_length > 0:
         pieces, ends, polylines = absorb_corner_hooks(pieces, ends, polylines, sampled, curves.strokes,
                                                       corner_hook_length * width)
+    if link_scale > 0 and JUNCTION in kinds:
+        pieces, ends, polylines = collapse_short_links(pieces, ends, polylines, positions, kinds, terms, width,
+                                                       link_scale, place)
     knot_vector = clamped_knots(n_control_points)
     chains = merge_chains(pieces, ends, kinds, sampled, continuation_angle)
     rows: list[tuple[int, int, np.ndarray, float, np.ndarray]] = []  # start, end, control, width, strokes

@@ -253,6 +253,46 @@ def test_a_curve_crossing_two_curves_1_3_widths_apart_gets_two_junctions():
     assert merged.n_curves == 6 and sorted(_degree(merged).tolist()) == [1] * 6 + [6]
 
 
+def _two_ends_landing_two_widths_apart() -> EdgeCurves:
+    """A bar, and two strokes meant to meet it at one point whose ends land on it 2 widths apart."""
+    return _curves([_seg([-0.2, 0, 0], [0.2, 0, 0]), _seg([-0.1, 0.1, 0], [-W, 0.5 * W, 0]),
+                    _seg([0.1, 0.1, 0], [W, 0.5 * W, 0])])
+
+
+def test_by_default_two_ends_landing_two_widths_apart_give_two_junctions_and_a_link():
+    net = recover_topology(_two_ends_landing_two_widths_apart())
+    assert net.n_curves == 5  # the bar in three pieces, and the two strokes
+    assert sorted(_degree(net)[net.node_kind == JUNCTION].tolist()) == [3, 3]
+
+
+def test_a_link_shorter_than_link_scale_collapses_into_one_junction():
+    net = recover_topology(_two_ends_landing_two_widths_apart(), link_scale=3.0)
+    assert net.n_curves == 4 and np.sum(net.node_kind == FREE_END) == 4
+    junctions = np.flatnonzero(net.node_kind == JUNCTION)
+    assert len(junctions) == 1 and _degree(net)[junctions[0]] == 4
+    assert np.linalg.norm(net.node_positions[junctions[0]]) < W  # between the two landing points
+    _assert_ends_on_nodes(net)
+
+
+def test_a_link_longer_than_link_scale_stays():
+    net = recover_topology(_two_ends_landing_two_widths_apart(), link_scale=1.5)
+    assert net.n_curves == 5 and np.sum(net.node_kind == JUNCTION) == 2
+
+
+def test_an_overshoot_stub_at_a_t_is_left_out_with_link_scale():
+    # the stem crosses the bar and overshoots it by 3 widths
+    curves = _curves([_seg([-0.2, 0, 0], [0.2, 0, 0]), _seg([0, 0.1, 0], [0, -3 * W, 0])])
+    assert recover_topology(curves).n_curves == 4  # the stub is a curve of its own
+    net = recover_topology(curves, link_scale=4.0)
+    assert net.n_curves == 3
+    junctions = np.flatnonzero(net.node_kind == JUNCTION)
+    assert len(junctions) == 1 and _degree(net)[junctions[0]] == 3
+    assert np.linalg.norm(net.node_positions[junctions[0]]) < W
+    free = net.node_positions[net.node_kind == FREE_END]
+    assert np.min(free[:, 1]) > -W  # no end left below the bar
+    _assert_ends_on_nodes(net)
+
+
 def test_three_curves_meeting_at_a_y_give_one_junction_of_degree_three():
     directions = [np.array([np.cos(a), np.sin(a), 0.0]) for a in np.deg2rad([90, 210, 330])]
     lines = [_seg(0.5 * W * d, 0.15 * d) for d in directions]  # ends 0.87 W apart
@@ -415,6 +455,8 @@ def test_n_control_points_sets_the_output_spline_size():
     ({"reach_scale": -1.0}, "expected reach_scale >= 0"),
     ({"reach_angle": 4.0}, r"expected reach_angle in \[0, pi\]"),
     ({"reach_parallel": 2.0}, r"expected reach_parallel in \[0, pi/2\]"),
+    ({"link_scale": -1.0}, r"expected link_scale >= 0, got -1.0"),
+    ({"link_scale": float("nan")}, r"expected link_scale >= 0, got nan"),
 ])
 def test_invalid_parameters_are_rejected(kwargs, match):
     with pytest.raises(ValueError, match=match):

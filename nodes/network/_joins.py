@@ -283,7 +283,9 @@ def collapse_short_links(pieces, ends, polylines, positions, kinds, terms, width
     components over such pieces, ``scipy.sparse.csgraph``), placed again by *place* over
     the union of their ends' *terms*. A piece from a junction to a free end under that
     length at a junction of three or more pieces (counting it, not the collapsed links) is an
-    overshoot stub and is left out too. Updates *positions* and *terms* in place.
+    overshoot stub, and one from a junction to itself under it a loop inside the junction
+    (a curve split twice by ends that joined there): both are left out too. Updates
+    *positions* and *terms* in place.
     """
     ends = [tuple(e) for e in ends]
     n_nodes = len(kinds)
@@ -309,8 +311,9 @@ def collapse_short_links(pieces, ends, polylines, positions, kinds, terms, width
             degree[b] += 1
     keep = ~link
     for k, (a, b) in enumerate(ends):
-        if keep[k] and lengths[k] < limit[k] and junction[a] != junction[b] and degree[a if junction[a] else b] >= 3:
-            keep[k] = False  # an overshoot stub
+        if keep[k] and lengths[k] < limit[k] and (a == b or (junction[a] != junction[b]
+                                                          and degree[a if junction[a] else b] >= 3)):
+            keep[k] = False  # a loop at one junction, or an overshoot stub
     rows = np.flatnonzero(keep)
     return [pieces[k] for k in rows], [ends[k] for k in rows], [polylines[k] for k in rows]
 

@@ -141,7 +141,8 @@ def recover_topology(
     junction points) is left out and the junctions it links become one, placed again as
     above over all their ends (chained links merge all their junctions), and a piece from a
     junction of three or more pieces to a free end shorter than that is left out (an
-    overshoot stub); then the merges below. Our addition, for strokes whose ends miss a
+    overshoot stub), and so is one from a junction to itself (a loop inside it: a curve split
+    twice by ends that joined there); then the merges below. Our addition, for strokes whose ends miss a
     common vertex by more than the connection radius: each lands on a different curve or
     at a different point of one, and the vertex becomes several junctions linked by short
     pieces, with the overshooting ends as stubs. Meant with the effective width of

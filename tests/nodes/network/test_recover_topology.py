@@ -293,6 +293,20 @@ def test_an_overshoot_stub_at_a_t_is_left_out_with_link_scale():
     _assert_ends_on_nodes(net)
 
 
+def test_a_short_loop_inside_a_junction_is_left_out_with_link_scale():
+    # two ends 1.4 widths apart (connected) land on the bar 1.4 widths apart (two splits): the
+    # bar's piece between them starts and ends at their one junction
+    curves = _curves([_seg([-0.2, 0, 0], [0.2, 0, 0]), _seg([-0.1, 0.1, 0], [-0.7 * W, 1.2 * W, 0]),
+                      _seg([0.1, 0.1, 0], [0.7 * W, 1.2 * W, 0])])
+    default = recover_topology(curves)
+    assert default.n_curves == 5 and np.sum(default.curve_nodes[:, 0] == default.curve_nodes[:, 1]) == 1
+    net = recover_topology(curves, link_scale=2.0)
+    assert net.n_curves == 4 and not np.any(net.curve_nodes[:, 0] == net.curve_nodes[:, 1])
+    junctions = np.flatnonzero(net.node_kind == JUNCTION)
+    assert len(junctions) == 1 and _degree(net)[junctions[0]] == 4
+    _assert_ends_on_nodes(net)
+
+
 def test_three_curves_meeting_at_a_y_give_one_junction_of_degree_three():
     directions = [np.array([np.cos(a), np.sin(a), 0.0]) for a in np.deg2rad([90, 210, 330])]
     lines = [_seg(0.5 * W * d, 0.15 * d) for d in directions]  # ends 0.87 W apart

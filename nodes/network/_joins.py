@@ -297,7 +297,7 @@ def collapse_short_links(pieces, ends, polylines, positions, kinds, terms, width
     graph = sparse.csr_matrix((np.ones(len(rows)), ([ends[k][0] for k in rows], [ends[k][1] for k in rows])),
                               shape=(n_nodes, n_nodes))
     _, component = connected_components(graph, directed=False)
-    _, lowest = np.unique(component, return_index=True)  # components are numbered 0.. in node order
+    _, lowest = np.unique(component, return_index=True)  # the lowest node of each component
     new = lowest[component]
     for node in np.flatnonzero(new != np.arange(n_nodes)):
         terms[new[node]].extend(terms[node])

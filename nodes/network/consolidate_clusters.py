@@ -16,8 +16,9 @@ from .shape_clusters import ShapeClusters
 
 _DEGREE = 3
 #: Samples of a fitted curve (uniform in u) onto which its points are projected in a parameter
-#: correction: a 4-control-point curve varies slowly, so the nearest sample is within
-#: 1/1024 of the curve's length of the exact closest point. A precision setting.
+#: correction, at least (and at least 32 per control point): a 4-control-point curve varies
+#: slowly, so the nearest sample is within 1/1024 of the curve's length of the exact closest
+#: point. A precision setting.
 _PROJECTION_SAMPLES = 1025
 #: Weight (× sqrt of the point count) of the first and last ordered point in a fit: the curve
 #: then ends within about a tenth of its residual of them. With equal weights, a curve that
@@ -42,7 +43,7 @@ def consolidate_clusters(
     mls_reach_scale: float = 3.0,
     parameter_corrections: int = 3,
     max_cell_points: int = 16,
-    max_fit_error: float = 0.5,
+    max_fit_error: float = 0.25,
     max_control_points: int = 64,
     fit_quantile: float = 0.95,
     min_knot_span: float = 5.0,
@@ -143,9 +144,10 @@ def consolidate_clusters(
         T_min / T_max threshold for a Y-junction, in (0, 1) (the paper's 0.05).
     n_control_points : int, default 4
         Fewest control points of each curve, >= 4 (the paper's 4).
-    max_fit_error : float, default 0.5
+    max_fit_error : float, default 0.25
         Largest distance a curve may keep from its ordered points, × the cluster's mean
-        inkWidth, >= 0 (0: every curve has ``n_control_points``).
+        inkWidth, >= 0 (0: every curve has ``n_control_points``). A quarter: with the topology
+        refit's own quarter, a clean stroke's curve stays within half a width of it.
     max_control_points : int, default 64
         Most control points of a curve, >= ``n_control_points``.
     fit_quantile : float, default 0.95
@@ -362,7 +364,7 @@ def _fit(chain: np.ndarray, n_control: int, corrections: int) -> tuple[np.ndarra
         return _clamped(4), chain[0] + np.linspace(0.0, 1.0, 4)[:, None] * (chain[-1] - chain[0])
     # The curve is extended (its end polynomials extrapolated) so that points beyond a fitted
     # end project beyond it and the refit reaches them.
-    grid = np.linspace(-_EXTEND, 1.0 + _EXTEND, _PROJECTION_SAMPLES)
+    grid = np.linspace(-_EXTEND, 1.0 + _EXTEND, max(_PROJECTION_SAMPLES, 32 * n_control + 1))
     for _ in range(corrections):
         _, nearest = cKDTree(BSpline(*fit, _DEGREE, extrapolate=True)(grid)).query(chain)
         u = grid[nearest]

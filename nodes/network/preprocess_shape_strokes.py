@@ -127,7 +127,7 @@ def preprocess_shape_strokes(
     min_step: float = 0.1,
     hook_length: float = 0.1,
     hook_angle: float = np.pi / 2,
-    hook_max_length: float = 10.0,
+    hook_max_length: float = 40.0,
     corner_angle: float = np.pi / 5,
     corner_window: float = 2.0,
     min_piece: float = 3.0,
@@ -159,7 +159,7 @@ def preprocess_shape_strokes(
         A hook turns by more than this from the stroke's body, in (0, π]. π / 2 after the notes
         on Fiorentino et al. 2003 (a plain corner of an L-shaped stroke is not trimmed).
     hook_max_length : float
-        Longest end hook in inkWidths, > 0. Our addition: 10, above the hooks of the
+        Longest end hook in inkWidths, > 0. Our addition: 40, well above the hooks of the
         simulator's models (up to 9 inkWidths). A tenth of a long curved stroke (a circle, a
         helix, a rounded outline) turns by more than ``hook_angle`` without any hook, and
         that tenth would be trimmed as one.

@@ -50,7 +50,7 @@ def recover_topology(
     split_merge_scale: float = 1.0,
     junction_loop_scale: float = 3.0,
     link_scale: float = 0.0,
-    max_fit_error: float = 0.5,
+    max_fit_error: float = 0.25,
     max_control_points: int = 64,
 ) -> CurveNetwork:
     """Join curves that nearly meet at junctions, split curves at T-junctions, refit them.
@@ -191,9 +191,10 @@ def recover_topology(
         (an assumption, the paper says "sufficiently close"); in [0, 0.5].
     n_control_points : int, default 4
         Fewest control points of an output curve (>= 4; 4 is one cubic Bézier segment, the paper's).
-    max_fit_error : float, default 0.5
+    max_fit_error : float, default 0.25
         Largest distance a refitted curve may keep from its polyline, × its width (>= 0; 0:
-        every curve has ``n_control_points``).
+        every curve has ``n_control_points``). A quarter: with the consolidation's own quarter,
+        a clean stroke's curve stays within half a width of it.
     max_control_points : int, default 64
         Most control points of an output curve (>= ``n_control_points``).
     regularization : float, default 10.0

@@ -251,6 +251,10 @@ def test_deterministic_and_inputs_untouched():
         ({"parameter_corrections": 1.5}, r"expected integer parameter_corrections >= 0, got 1.5"),
         ({"max_cell_points": -1}, r"expected integer max_cell_points >= 0, got -1"),
         ({"max_cell_points": 2.5}, r"expected integer max_cell_points >= 0, got 2.5"),
+        ({"max_fit_error": -1.0}, r"expected max_fit_error >= 0, got -1.0"),
+        ({"max_control_points": 3}, r"expected an integer max_control_points >= n_control_points \(4\), got 3"),
+        ({"fit_quantile": 0.0}, r"expected fit_quantile in \(0, 1\], got 0.0"),
+        ({"min_knot_span": 0.0}, r"expected min_knot_span > 0, got 0.0"),
     ],
 )
 def test_invalid_parameters(kwargs, match):
@@ -332,3 +336,45 @@ def test_density_bound_is_a_no_op_below_it():
     a, b = consolidate_clusters(strokes, clusters), consolidate_clusters(strokes, clusters, max_cell_points=0)
     assert np.array_equal(a.control_points.values, b.control_points.values)
     assert np.array_equal(a.points.values, b.points.values)
+
+
+def _circle(radius: float, n: int = 800) -> np.ndarray:
+    t = np.linspace(0.0, 2 * np.pi, n)
+    return np.column_stack([radius * np.cos(t), radius * np.sin(t), np.zeros(n)])
+
+
+def _gap(curves: EdgeCurves, polyline: np.ndarray, quantile: float = 1.0) -> float:
+    """The quantile (1: the largest) of the distances from the polyline's points to curve 0, metres."""
+    return float(np.quantile(cKDTree(_sample(curves, 0, 20000)).query(polyline)[0], quantile))
+
+
+def test_a_closed_loop_gives_one_curve_round_the_whole_loop():
+    # ordered by the near graph alone, the two halves of a loop are each other's spurs: half is lost
+    loop = _circle(0.25)
+    strokes = make_strokes([loop])
+    curves = consolidate_clusters(strokes, make_clusters(strokes, [0]))
+    assert curves.n_curves == 1 and len(curves.points[0]) == len(strokes.points[0])
+    assert _gap(curves, loop) < 0.5 * W
+
+
+def test_control_points_are_added_until_a_rounded_part_is_followed():
+    x = np.linspace(0.0, 0.5, 1500)  # four waves of amplitude 6 widths
+    arc = np.column_stack([x, 6 * W * np.sin(2 * np.pi * x / 0.125), np.zeros_like(x)])
+    strokes = make_strokes([arc])
+    clusters = make_clusters(strokes, [0])
+    paper = consolidate_clusters(strokes, clusters, max_fit_error=0.0)
+    assert len(paper.control_points[0]) == 4 and _gap(paper, arc) > 2 * W  # one cubic cannot follow it
+    adaptive = consolidate_clusters(strokes, clusters)
+    assert 4 < len(adaptive.control_points[0]) <= 64
+    assert len(adaptive.knots[0]) == len(adaptive.control_points[0]) + 4
+    ordered = np.asarray(adaptive.points[0])  # fit_quantile of the ordered points within max_fit_error
+    assert _gap(adaptive, ordered, 0.95) <= 0.5 * W < _gap(paper, ordered, 0.95) / 4
+    # no knot span shorter than min_knot_span widths of the part's length
+    length = np.linalg.norm(np.diff(arc, axis=0), axis=1).sum()
+    capped = consolidate_clusters(strokes, clusters, min_knot_span=30.0)
+    assert len(capped.control_points[0]) <= 3 + int(length / (30 * W))
+
+
+def test_a_straight_edge_keeps_the_papers_four_control_points():
+    strokes, clusters = _over_sketched()
+    assert [len(c) for c in consolidate_clusters(strokes, clusters).control_points] == [4]

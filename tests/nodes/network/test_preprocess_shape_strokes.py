@@ -158,6 +158,24 @@ def test_end_hooks_are_trimmed():
     assert np.linalg.norm(untrimmed.points[0][0] - [0.04, 0.03, 0]) < 0.5 * W
 
 
+def test_hooks_longer_than_hook_max_length_are_kept():
+    stroke = _hooked(np.array([0.04, 0.03, 0.0]), None)  # a 5 cm hook: 2.5 inkWidths
+    assert np.linalg.norm(run([stroke]).points[0][0] - [0, 0, 0]) < 0.5 * W
+    kept = run([stroke], hook_max_length=1.0)
+    assert np.linalg.norm(kept.points[0][0] - [0.04, 0.03, 0]) < 0.5 * W
+
+
+def test_a_long_curved_stroke_is_no_hook():
+    # a tenth of a three-turn helix turns by 108°: each end's window against the next is over
+    # hook_angle; 40 inkWidths of 5 mm turn by 38°
+    turns = arc([0, 0, 0], 0.3, 0.0, 6 * np.pi, 1200)
+    turns[:, 2] = np.linspace(0.0, 0.6, 1200)
+    out = run([turns], widths=[0.005])
+    np.testing.assert_allclose(out.length, [np.linalg.norm(np.diff(turns, axis=0), axis=1).sum()], rtol=0.01)
+    trimmed = run([turns], widths=[0.005], hook_max_length=1e6)  # the fraction alone: both ends cut as hooks
+    assert trimmed.length[0] < 0.95 * out.length[0]
+
+
 def test_a_hook_in_3d_at_one_end_only():
     rotation = np.linalg.qr(np.random.default_rng(3).normal(size=(3, 3)))[0]
     stroke = _hooked(None, np.array([0.95, 0.02, 0.02])) @ rotation.T + [1.0, 2.0, 3.0]
@@ -432,6 +450,7 @@ def _sketch() -> Sketch:
         ({"hook_length": -0.1}, r"expected hook_length in \[0, 0.5\)"),
         ({"hook_angle": 0.0}, r"expected hook_angle in \(0, pi\]"),
         ({"hook_angle": 4.0}, r"expected hook_angle in \(0, pi\]"),
+        ({"hook_max_length": 0.0}, r"expected hook_max_length > 0, got 0.0"),
         ({"smoothing": -1.0}, "expected smoothing >= 0"),
         ({"smoothing": float("inf")}, "expected smoothing >= 0"),
         ({"spacing": 0.0}, "expected spacing > 0"),

@@ -65,3 +65,14 @@ def grow_fit(fit_with: Callable[[int], tuple[np.ndarray, np.ndarray]], points: n
             break
         fit, gap = bigger, bigger_gap
     return fit
+
+
+def check_fit_parameters(n_control_points: int, max_fit_error: float, max_control_points: int) -> None:
+    """Raise ValueError unless ``max_fit_error >= 0`` and ``max_control_points`` is an integer
+    ``>= n_control_points`` (the parameters of :func:`grow_fit` the fitting stages share)."""
+    if not (np.isfinite(max_fit_error) and max_fit_error >= 0):
+        raise ValueError(f"expected max_fit_error >= 0, got {max_fit_error}")
+    if isinstance(max_control_points, bool) or not isinstance(max_control_points, (int, np.integer)) or \
+            max_control_points < n_control_points:
+        raise ValueError(f"expected an integer max_control_points >= n_control_points ({n_control_points}), got "
+                         f"{max_control_points!r}")

@@ -8,7 +8,7 @@ from scipy.spatial import cKDTree
 from s2s_graph.artifacts import Ragged
 
 from ._mls import emst, mls_thin, tree_neighbourhoods
-from ._splines import grow_fit
+from ._splines import check_fit_parameters, grow_fit
 from ._tree import order_piece, split_at_junctions
 from .edge_curves import EdgeCurves
 from .preprocessed_strokes import PreprocessedStrokes
@@ -192,12 +192,7 @@ def consolidate_clusters(
         raise ValueError(f"expected min_knot_span > 0, got {min_knot_span}")
     if not (np.isfinite(fit_quantile) and 0 < fit_quantile <= 1):
         raise ValueError(f"expected fit_quantile in (0, 1], got {fit_quantile}")
-    if not (np.isfinite(max_fit_error) and max_fit_error >= 0):
-        raise ValueError(f"expected max_fit_error >= 0, got {max_fit_error}")
-    if isinstance(max_control_points, bool) or not isinstance(max_control_points, (int, np.integer)) or \
-            max_control_points < n_control_points:
-        raise ValueError(f"expected an integer max_control_points >= n_control_points ({n_control_points}), got "
-                         f"{max_control_points!r}")
+    check_fit_parameters(n_control_points, max_fit_error, max_control_points)
     if isinstance(max_cell_points, bool) or not isinstance(max_cell_points, (int, np.integer)) or max_cell_points < 0:
         raise ValueError(f"expected integer max_cell_points >= 0, got {max_cell_points!r}")
     m = strokes.n_strokes

@@ -24,7 +24,7 @@ from ._junctions import (
     junction_point,
     sample_curves,
 )
-from ._splines import checked_splines
+from ._splines import check_fit_parameters, checked_splines
 from .curve_network import FREE_END, JUNCTION, CurveNetwork
 from .edge_curves import EdgeCurves
 
@@ -276,12 +276,7 @@ def recover_topology(
         raise ValueError(f"expected min_spur_length >= 0, got {min_spur_length}")
     if not (np.isfinite(split_merge_scale) and split_merge_scale >= 0):
         raise ValueError(f"expected split_merge_scale >= 0, got {split_merge_scale}")
-    if not (np.isfinite(max_fit_error) and max_fit_error >= 0):
-        raise ValueError(f"expected max_fit_error >= 0, got {max_fit_error}")
-    if isinstance(max_control_points, bool) or not isinstance(max_control_points, (int, np.integer)) or \
-            max_control_points < n_control_points:
-        raise ValueError(f"expected an integer max_control_points >= n_control_points ({n_control_points}), got "
-                         f"{max_control_points!r}")
+    check_fit_parameters(n_control_points, max_fit_error, max_control_points)
     if not (np.isfinite(junction_loop_scale) and junction_loop_scale >= 0):
         raise ValueError(f"expected junction_loop_scale >= 0, got {junction_loop_scale}")
     if not (np.isfinite(corner_hook_length) and corner_hook_length >= 0):

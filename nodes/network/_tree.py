@@ -140,7 +140,8 @@ def _split(tree, points, vertices, junctions, order, min_reach) -> list[Piece]:
     return [Piece(vertices, junctions)]
 
 
-def order_piece(tree: sparse.csr_matrix, piece: Piece, points: np.ndarray, radius: float) -> np.ndarray:
+def order_piece(tree: sparse.csr_matrix, piece: Piece, points: np.ndarray, radius: float, *,
+                closed_loops: bool = True) -> np.ndarray:
     """Indices of the piece's vertices in order from one end of the piece to the other.
 
     Distances are shortest paths in the *near graph*: the tree's edges plus every pair of
@@ -155,7 +156,7 @@ def order_piece(tree: sparse.csr_matrix, piece: Piece, points: np.ndarray, radiu
     "ladder" runs out along one strand and back along another, its diameter is that U,
     and the order along it folds back on itself.
 
-    A closed loop (a circle, a rounded outline drawn round to its start) has no far ends in
+    With *closed_loops*, a closed loop (a circle, a rounded outline drawn round to its start) has no far ends in
     the near graph: its two farthest vertices are opposite each other and each half would be
     a spur of the other. A piece without junctions is read as closed when the two ends of its
     tree's diameter path lie within ``radius`` of each other, the path is longer than
@@ -177,7 +178,7 @@ def order_piece(tree: sparse.csr_matrix, piece: Piece, points: np.ndarray, radiu
         near = local.maximum(near_pairs) if local.nnz else near_pairs
     index = {int(g): k for k, g in enumerate(vertices)}
     js = [index[j] for j in piece.junctions]
-    loop = None if js else _closed_loop(local, p, pairs, radius)
+    loop = None if js or not closed_loops else _closed_loop(local, p, pairs, radius)
     if loop is not None:
         return vertices[loop]
     if len(js) >= 2:

@@ -47,6 +47,7 @@ def consolidate_clusters(
     max_control_points: int = 64,
     fit_quantile: float = 0.95,
     min_knot_span: float = 5.0,
+    closed_loops: bool = True,
 ) -> EdgeCurves:
     """One cubic B-spline per bifurcation-free part of every Shape cluster.
 
@@ -154,6 +155,10 @@ def consolidate_clusters(
         Share of a curve's ordered points that must lie within ``max_fit_error``, in (0, 1].
     min_knot_span : float, default 5.0
         Shortest knot span the count may reach, inkWidths of arc length, > 0.
+    closed_loops : bool, default True
+        Order a part that closes on itself (a circle drawn round to its start) along its tree
+        instead of between its two farthest points, which keeps only half of it. Our addition;
+        False: every part is ordered between its farthest points.
     mls_iterations : int, default 3
         Maximum number of MLS passes (Lee: 2–5), >= 1.
     mls_tolerance : float, default 0.01
@@ -249,7 +254,7 @@ def consolidate_clusters(
         ids = _piece_strokes(pieces, point_stroke[rows], member_strokes)
         drawn = (points[offsets[member_strokes + 1] - 1] - points[offsets[member_strokes]]).sum(axis=0)
         for piece, piece_strokes in zip(pieces, ids):
-            ordered = order_piece(tree, piece, p, h)
+            ordered = order_piece(tree, piece, p, h, closed_loops=closed_loops)
             chain = p[ordered]
             if np.dot(drawn, chain[-1] - chain[0]) < 0:
                 chain = chain[::-1]

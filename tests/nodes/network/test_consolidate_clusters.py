@@ -355,6 +355,8 @@ def test_a_closed_loop_gives_one_curve_round_the_whole_loop():
     curves = consolidate_clusters(strokes, make_clusters(strokes, [0]))
     assert curves.n_curves == 1 and len(curves.points[0]) == len(strokes.points[0])
     assert _gap(curves, loop) < 0.5 * W
+    half = consolidate_clusters(strokes, make_clusters(strokes, [0]), closed_loops=False)
+    assert len(half.points[0]) < 0.6 * len(strokes.points[0]) and _gap(half, loop) > 0.25  # a half is lost
 
 
 def test_control_points_are_added_until_a_rounded_part_is_followed():

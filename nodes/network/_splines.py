@@ -16,6 +16,9 @@ from s2s_graph.artifacts import Ragged
 #: misses a shape (a turn of a helix) that a few more control points may not yet reach.
 FIT_GAIN = 0.75
 FIT_NEAR = 4.0
+#: A fit whose control polygon is longer than this × the points' own polyline has come loose
+#: (a least-squares system ill-conditioned by clumped points): growth stops before it.
+FIT_MAX_STRETCH = 3.0
 
 
 def checked_splines(knots: Ragged, control_points: Ragged) -> tuple[list[np.ndarray], list[np.ndarray]]:
@@ -51,20 +54,28 @@ def grow_fit(fit_with: Callable[[int], tuple[np.ndarray, np.ndarray]], points: n
     *n_control* up to *max_control* (half as many again each round), whose :func:`fit_gap`
     to *points* is at most *max_error* metres; growth also stops, keeping the last fit, when a
     round from within :data:`FIT_NEAR` × *max_error* cuts the gap by less than
-    :data:`FIT_GAIN`. *max_error* 0: ``fit_with(n_control)``.
+    :data:`FIT_GAIN`, or gives a control polygon :data:`FIT_MAX_STRETCH` times longer than the
+    points' polyline. *max_error* 0: ``fit_with(n_control)``.
     """
     n, fit = n_control, fit_with(n_control)
     if max_error <= 0:
         return fit
     gap = fit_gap(*fit, points, quantile)
+    stretch = FIT_MAX_STRETCH * _polyline_length(points)
     while gap > max_error and n < max_control:
         n = min(max_control, n + max(1, n // 2))
         bigger = fit_with(n)
+        if _polyline_length(bigger[1]) > stretch:
+            break
         bigger_gap = fit_gap(*bigger, points, quantile)
         if gap <= FIT_NEAR * max_error and bigger_gap > FIT_GAIN * gap:
             break
         fit, gap = bigger, bigger_gap
     return fit
+
+
+def _polyline_length(points: np.ndarray) -> float:
+    return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
 
 
 def check_fit_parameters(n_control_points: int, max_fit_error: float, max_control_points: int) -> None:

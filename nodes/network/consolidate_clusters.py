@@ -16,9 +16,9 @@ from .shape_clusters import ShapeClusters
 
 _DEGREE = 3
 #: Samples of a fitted curve (uniform in u) onto which its points are projected in a parameter
-#: correction, at least (and at least 32 per control point): a 4-control-point curve varies
-#: slowly, so the nearest sample is within 1/1024 of the curve's length of the exact closest
-#: point. A precision setting.
+#: correction: a 4-control-point curve varies slowly, so the nearest sample is within 1/1024 of
+#: the curve's length of the exact closest point (about 11 samples per knot span at 64 control
+#: points). A precision setting.
 _PROJECTION_SAMPLES = 1025
 #: Weight (× sqrt of the point count) of the first and last ordered point in a fit: the curve
 #: then ends within about a tenth of its residual of them. With equal weights, a curve that
@@ -364,7 +364,7 @@ def _fit(chain: np.ndarray, n_control: int, corrections: int) -> tuple[np.ndarra
         return _clamped(4), chain[0] + np.linspace(0.0, 1.0, 4)[:, None] * (chain[-1] - chain[0])
     # The curve is extended (its end polynomials extrapolated) so that points beyond a fitted
     # end project beyond it and the refit reaches them.
-    grid = np.linspace(-_EXTEND, 1.0 + _EXTEND, max(_PROJECTION_SAMPLES, 32 * n_control + 1))
+    grid = np.linspace(-_EXTEND, 1.0 + _EXTEND, _PROJECTION_SAMPLES)
     for _ in range(corrections):
         _, nearest = cKDTree(BSpline(*fit, _DEGREE, extrapolate=True)(grid)).query(chain)
         u = grid[nearest]

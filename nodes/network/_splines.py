@@ -2,11 +2,11 @@
 control points), and how far a fitted curve stays from its points."""
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from scipy.interpolate import BSpline
 from scipy.spatial import cKDTree
-
-from collections.abc import Callable
 
 from s2s_graph.artifacts import Ragged
 

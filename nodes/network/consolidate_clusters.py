@@ -100,9 +100,10 @@ def consolidate_clusters(
     (down to 4, a single cubic Bézier segment), and with fewer than 4 distinct points to the
     straight line through the two ends (4 evenly spaced collinear control points).
     One cubic with the paper's 4 control points cannot follow a long or rounded part (a
-    circle, a rounded corner, a helix): the count grows by half, up to ``max_control_points``
-    and while each round cuts the gap by a quarter or more (beyond, what is left is scatter),
-    until the fitted curve lies within ``max_fit_error`` × the cluster's mean inkWidth of all its
+    circle, a rounded corner, a helix): the count grows by half (up to ``max_control_points``;
+    near the tolerance only while a round still cuts the gap by a quarter, since what is left
+    then is scatter; never to a fit whose control polygon comes loose, see
+    :func:`~nodes.network._splines.grow_fit`) until the fitted curve lies within ``max_fit_error`` × the cluster's mean inkWidth of all its
     ordered points but the farthest ``1 − fit_quantile`` of them (``max_fit_error=0``: always
     ``n_control_points``): the remnants of a spur or a lone strand the thinning left are not
     the curve, and chasing them would bend it. Nor may a knot span get shorter than

@@ -235,7 +235,7 @@ def recover_topology(
         Pieces that start and end at one junction and are shorter than this × their width
         are left out (see **Junction loops**), >= 0 (0: never). Our choice: most such loops in
         real sketches are under 3 widths long, the closed strokes people draw (a lamp's rim)
-        many times that; 2, 3, 5 and 10 measured alike on the CASSIE tuning sketches.
+        many times that.
     corner_hook_length : float, default 6.0
         Corner pieces shorter than this × their width that lead to a junction are absorbed
         into it (see **Corner hooks**), >= 0 (0: never). Our choice: about the length of the

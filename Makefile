@@ -7,9 +7,12 @@ setup:
 demo: setup
 	.venv/bin/s2s demo
 
+# test processes (pytest-xdist); tests sharing a session-built dataset stay on one of them
+TEST_WORKERS ?= 2
+
 test:  # setup, plus headless Chromium for the viewer's browser test
 	@bash scripts/setup.sh --browser
-	.venv/bin/python -m pytest -q
+	.venv/bin/python -m pytest -q -n $(TEST_WORKERS) --dist loadgroup
 
 bench: setup
 	.venv/bin/s2s bench engine --json

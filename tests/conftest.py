@@ -64,3 +64,15 @@ def cli_env() -> dict[str, str]:
 
 
 S2S = [sys.executable, "-m", "s2s_graph.cli"]
+
+#: Session fixtures that build a dataset (minutes): under ``pytest -n N --dist loadgroup`` (``make
+#: test``) every test using one runs on the same worker, so each is built once, not once per worker.
+SHARED_BUILDS = ("built", "evaluated")
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    for item in items:
+        for name in SHARED_BUILDS:
+            if name in getattr(item, "fixturenames", ()):
+                item.add_marker(pytest.mark.xdist_group(name))
+                break

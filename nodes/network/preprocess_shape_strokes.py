@@ -17,7 +17,12 @@ is not published in detail; the choices below are ours (each also stated where i
 * **End hooks** — at each end, a vertex *c* with arc ≤ ``min(hook_length · L,
   hook_max_length · inkWidth)`` from that end (L the filtered length) and chord ≥ :data:`_HOOK_MIN_CHORD` · inkWidth from the endpoint is a
   corner candidate; its turning angle is the angle between the end chord (endpoint → c) and
-  the body chord (c → the vertex that arc further in). The candidate with the
+  the body chord (c → the vertex that arc further in). A hook is a short sharp turn, so a
+  candidate must also be a corner: the chords over :data:`_HOOK_CORNER_ARC` · inkWidth of arc
+  before and after it (the one towards the end at most up to the endpoint) turn by at least
+  :data:`_HOOK_SHARPNESS` of its turning angle. A smooth end that keeps curving one way (the
+  tight inner turn of a spiral, the end of a small circle) turns by more than ``hook_angle``
+  over the window too, but only little over those short chords. The sharp candidate with the
   largest angle is the hook's corner when that angle exceeds ``hook_angle``; the vertices
   beyond it are trimmed, so the corner becomes the new endpoint.
 * **Corners** — a stroke is cut at its C0 corners into pieces, each then fitted, resampled
@@ -94,6 +99,14 @@ from .preprocessed_strokes import PreprocessedStrokes
 #: end pieces are invisible under the ink and would let vertex jitter at a slow start pass for
 #: a hook. Our choice.
 _HOOK_MIN_CHORD = 0.5
+#: A hook's corner turns by at least :data:`_HOOK_SHARPNESS` of the hook's turning angle between
+#: the chords over this arc length, × inkWidth, on either side of it. The simulator's hooks are
+#: straight pieces at a C0 corner (all their turn lies there); a hook rounded over a radius of
+#: up to about 2 widths still turns by half its angle within 2 widths, while a smooth curve of
+#: radius R widths turns by 2 / R there (0.4 rad at the 5 widths of a tight spiral turn). Our
+#: choices.
+_HOOK_CORNER_ARC = 2.0
+_HOOK_SHARPNESS = 0.5
 #: Arc-length evaluations of a fitted spline per knot span (the length integral is the length
 #: of this polyline; relative error ~1e-5 for a span turning by 90°). A precision setting.
 _ARC_SAMPLES_PER_SPAN = 32
@@ -421,8 +434,11 @@ def _trim_hooks(p: np.ndarray, owner: np.ndarray, n: int, width: np.ndarray, hoo
         c = np.flatnonzero(cand)
         if c.size == 0:
             continue
-        cos = np.einsum("ij,ij->i", hook[c], body[c]) / (hook_norm[c] * body_norm[c])
-        angle = np.arccos(np.clip(cos, -1.0, 1.0))
+        angle = _angle_between(hook[c], body[c])
+        sharp = _corner_turn(p, glob, owner, f, l_, c, _HOOK_CORNER_ARC * width[owner[c]]) >= _HOOK_SHARPNESS * angle
+        c, angle = c[sharp], angle[sharp]
+        if c.size == 0:
+            continue
         # Largest angle per stroke (ties: the vertex nearest the end).
         order = np.lexsort((c if side == 0 else -c, -angle, owner[c]))
         best = order[np.concatenate([[True], owner[c][order][1:] != owner[c][order][:-1]])]
@@ -433,6 +449,24 @@ def _trim_hooks(p: np.ndarray, owner: np.ndarray, n: int, width: np.ndarray, hoo
         else:
             hi_cut[strokes] = c[hooked]
     return (j >= lo_cut[owner]) & (j <= hi_cut[owner])
+
+
+def _angle_between(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(k,) radians in [0, π] between the rows of *a* and *b* (k, 3), none of zero length."""
+    cos = np.einsum("ij,ij->i", a, b) / (np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1))
+    return np.arccos(np.clip(cos, -1.0, 1.0))
+
+
+def _corner_turn(p: np.ndarray, glob: np.ndarray, owner: np.ndarray, first: np.ndarray, last: np.ndarray,
+                 c: np.ndarray, arc: np.ndarray) -> np.ndarray:
+    """(k,) radians: the turn at the vertices *c* (k,) between the chords from the vertex *arc* (k,)
+    metres before each (at most its stroke's first vertex) and to the one *arc* after it (at most
+    its last). *glob* is the arc length along all strokes one after the other, *first* / *last*
+    the strokes' first and last vertex indices; every vertex of *c* lies strictly inside its stroke."""
+    stroke = owner[c]
+    before = np.maximum(np.searchsorted(glob, glob[c] - arc, side="right") - 1, first[stroke])
+    after = np.minimum(np.searchsorted(glob, glob[c] + arc, side="left"), last[stroke])
+    return _angle_between(p[c] - p[before], p[after] - p[c])
 
 
 # --------------------------------------------------------------------------- spline

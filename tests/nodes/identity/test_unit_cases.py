@@ -30,8 +30,7 @@ def _deviation(sketch, network) -> float:
                float(cKDTree(sketch.positions).query(curves)[0].max()))
 
 
-# the spiral's tight inner turn is read as an end hook (shorter than hook_max_length): not asserted here
-@pytest.mark.parametrize("name", ["rounded_rectangle", "s_curve", "circle", "helix", "parallel_edges"])
+@pytest.mark.parametrize("name", list(UNIT_CASES))
 def test_a_clean_network_comes_back_as_itself(name):
     sketch = unit_case_sketch(name, width=W)
     network = _network(sketch)

@@ -172,8 +172,36 @@ def test_a_long_curved_stroke_is_no_hook():
     turns[:, 2] = np.linspace(0.0, 0.6, 1200)
     out = run([turns], widths=[0.005])
     np.testing.assert_allclose(out.length, [np.linalg.norm(np.diff(turns, axis=0), axis=1).sum()], rtol=0.01)
-    trimmed = run([turns], widths=[0.005], hook_max_length=1e6)  # the fraction alone: both ends cut as hooks
-    assert trimmed.length[0] < 0.95 * out.length[0]
+    # without the length bound the smooth ends are still no corners: the sharpness test keeps them
+    unbounded = run([turns], widths=[0.005], hook_max_length=1e6)
+    np.testing.assert_allclose(unbounded.length, out.length, rtol=1e-12)
+
+
+def _spiral(r0: float, growth: float, turns: float, k: int) -> np.ndarray:
+    """(k, 3) points of a planar Archimedean spiral from radius *r0*, growing by *growth* per turn."""
+    t = np.linspace(0.0, 2 * np.pi * turns, k)
+    radius = r0 + growth * t / (2 * np.pi)
+    return np.column_stack([radius * np.cos(t), radius * np.sin(t), np.zeros(k)])
+
+
+def test_a_tight_spiral_turn_is_no_hook():
+    # the inner turn (radius 5 widths) turns by more than hook_angle within the hook window
+    spiral = _spiral(5 * W, 8 * W, 3, 6000)
+    out = run([spiral])
+    np.testing.assert_allclose(out.length, [np.linalg.norm(np.diff(spiral, axis=0), axis=1).sum()], rtol=0.01)
+    assert np.linalg.norm(out.points[0][0] - spiral[0]) < 0.5 * W
+
+
+def test_a_hook_at_a_spirals_outer_end_is_trimmed():
+    # a straight 2-width piece turning back by 135° from the curving end
+    spiral = _spiral(5 * W, 8 * W, 3, 6000)
+    tangent = (spiral[-1] - spiral[-2]) / np.linalg.norm(spiral[-1] - spiral[-2])
+    c, s = np.cos(3 * np.pi / 4), np.sin(3 * np.pi / 4)
+    away = np.array([c * tangent[0] - s * tangent[1], s * tangent[0] + c * tangent[1], 0.0])
+    hook = line(spiral[-1], spiral[-1] + 2 * W * away, 10)[1:]
+    out = run([np.concatenate([spiral, hook])])
+    assert len(out.piece) == 1 and np.linalg.norm(out.points[0][-1] - spiral[-1]) < 0.5 * W
+    assert np.linalg.norm(run([np.concatenate([spiral, hook])], hook_length=0.0).points[0][-1] - hook[-1]) < 0.5 * W
 
 
 def test_a_hook_in_3d_at_one_end_only():

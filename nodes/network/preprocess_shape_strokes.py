@@ -17,12 +17,13 @@ is not published in detail; the choices below are ours (each also stated where i
 * **End hooks** — at each end, a vertex *c* with arc ≤ ``min(hook_length · L,
   hook_max_length · inkWidth)`` from that end (L the filtered length) and chord ≥ :data:`_HOOK_MIN_CHORD` · inkWidth from the endpoint is a
   corner candidate; its turning angle is the angle between the end chord (endpoint → c) and
-  the body chord (c → the vertex that arc further in). A hook is a short sharp turn, so a
-  candidate must also be a corner: the chords over :data:`_HOOK_CORNER_ARC` · inkWidth of arc
-  before and after it (the one towards the end at most up to the endpoint) turn by at least
-  :data:`_HOOK_SHARPNESS` of its turning angle. A smooth end that keeps curving one way (the
-  tight inner turn of a spiral, the end of a small circle) turns by more than ``hook_angle``
-  over the window too, but only little over those short chords. The sharp candidate with the
+  the body chord (c → the vertex that arc further in). A hook is a short sharp turn, so the
+  stretch from the endpoint to the body chord's far vertex must hold a corner: a vertex whose
+  chords over :data:`_HOOK_CORNER_ARC` · inkWidth of arc before and after it (at most up to
+  the stroke's ends) turn by at least :data:`_HOOK_SHARPNESS` of the candidate's turning
+  angle. A smooth end that keeps curving one way (the tight inner turn of a spiral, the end of
+  a small circle) turns by more than ``hook_angle`` over the window too, but nowhere by much
+  over those short chords. The candidate with the
   largest angle is the hook's corner when that angle exceeds ``hook_angle``; the vertices
   beyond it are trimmed, so the corner becomes the new endpoint.
 * **Corners** — a stroke is cut at its C0 corners into pieces, each then fitted, resampled
@@ -99,8 +100,8 @@ from .preprocessed_strokes import PreprocessedStrokes
 #: end pieces are invisible under the ink and would let vertex jitter at a slow start pass for
 #: a hook. Our choice.
 _HOOK_MIN_CHORD = 0.5
-#: A hook's corner turns by at least :data:`_HOOK_SHARPNESS` of the hook's turning angle between
-#: the chords over this arc length, × inkWidth, on either side of it. The simulator's hooks are
+#: A hook holds a corner that turns by at least :data:`_HOOK_SHARPNESS` of the hook's turning angle
+#: between the chords over this arc length, × inkWidth, on either side of it. The simulator's hooks are
 #: straight pieces at a C0 corner (all their turn lies there); a hook rounded over a radius of
 #: up to about 2 widths still turns by half its angle within 2 widths, while a smooth curve of
 #: radius R widths turns by 2 / R there (0.4 rad at the 5 widths of a tight spiral turn). Our
@@ -415,6 +416,12 @@ def _trim_hooks(p: np.ndarray, owner: np.ndarray, n: int, width: np.ndarray, hoo
     glob = arc + base[owner]
     window = np.minimum(hook_length * total, hook_max_length * width)[owner]
     j = np.arange(len(p))
+    turn = _corner_turn(p, glob, owner, f, l_, _HOOK_CORNER_ARC * width[owner])
+    # The sharpest corner from each vertex to the stroke's start / end (segmented running
+    # maxima: the turns lie in [0, π], so an offset of 4 per stroke keeps the strokes apart).
+    offset = 4.0 * owner
+    sharpest_before = np.maximum.accumulate(turn + offset) - offset
+    sharpest_after = np.maximum.accumulate((turn - offset)[::-1])[::-1] + offset
     lo_cut = f.copy()
     hi_cut = l_.copy()
     for side in (0, 1):
@@ -435,7 +442,8 @@ def _trim_hooks(p: np.ndarray, owner: np.ndarray, n: int, width: np.ndarray, hoo
         if c.size == 0:
             continue
         angle = _angle_between(hook[c], body[c])
-        sharp = _corner_turn(p, glob, owner, f, l_, c, _HOOK_CORNER_ARC * width[owner[c]]) >= _HOOK_SHARPNESS * angle
+        corner = sharpest_before[b[c]] if side == 0 else sharpest_after[b[c]]  # from the endpoint to b
+        sharp = corner >= _HOOK_SHARPNESS * angle
         c, angle = c[sharp], angle[sharp]
         if c.size == 0:
             continue
@@ -458,15 +466,21 @@ def _angle_between(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def _corner_turn(p: np.ndarray, glob: np.ndarray, owner: np.ndarray, first: np.ndarray, last: np.ndarray,
-                 c: np.ndarray, arc: np.ndarray) -> np.ndarray:
-    """(k,) radians: the turn at the vertices *c* (k,) between the chords from the vertex *arc* (k,)
-    metres before each (at most its stroke's first vertex) and to the one *arc* after it (at most
-    its last). *glob* is the arc length along all strokes one after the other, *first* / *last*
-    the strokes' first and last vertex indices; every vertex of *c* lies strictly inside its stroke."""
-    stroke = owner[c]
-    before = np.maximum(np.searchsorted(glob, glob[c] - arc, side="right") - 1, first[stroke])
-    after = np.minimum(np.searchsorted(glob, glob[c] + arc, side="left"), last[stroke])
-    return _angle_between(p[c] - p[before], p[after] - p[c])
+                 arc: np.ndarray) -> np.ndarray:
+    """(V,) radians: the turn at every vertex between the chords from the vertex *arc* (V,) metres
+    before it (at most its stroke's first vertex) and to the one *arc* after it (at most its
+    last); 0 at the strokes' ends. *glob* is the arc length along all strokes one after the
+    other, *first* / *last* (n,) the strokes' first and last vertex indices."""
+    j = np.arange(len(p))
+    inner = np.flatnonzero((j > first[owner]) & (j < last[owner]))
+    stroke = owner[inner]
+    before = np.maximum(np.searchsorted(glob, glob[inner] - arc[inner], side="right") - 1, first[stroke])
+    after = np.minimum(np.searchsorted(glob, glob[inner] + arc[inner], side="left"), last[stroke])
+    incoming, outgoing = p[inner] - p[before], p[after] - p[inner]
+    turn = np.zeros(len(p))
+    fine = (np.linalg.norm(incoming, axis=1) > ZERO_LENGTH) & (np.linalg.norm(outgoing, axis=1) > ZERO_LENGTH)
+    turn[inner[fine]] = _angle_between(incoming[fine], outgoing[fine])
+    return turn
 
 
 # --------------------------------------------------------------------------- spline

@@ -5,15 +5,16 @@ import numpy as np
 
 from nodes.sketch.model import SHAPE, Sketch
 
-#: Every case :func:`unit_case_sketch` draws, with the curves and the junctions (nodes where
-#: three or more curve ends meet) a reconstruction of it should have.
+#: Every case :func:`unit_case_sketch` draws, with the curves, the junctions (nodes where
+#: three or more curve ends meet) and the free ends (nodes of one curve end) a reconstruction
+#: of it should have: a closed curve has none, its two ends meet at one node.
 UNIT_CASES: dict[str, dict[str, int]] = {
-    "rounded_rectangle": {"curves": 1, "junctions": 0},
-    "s_curve": {"curves": 1, "junctions": 0},
-    "circle": {"curves": 1, "junctions": 0},
-    "helix": {"curves": 1, "junctions": 0},
-    "spiral": {"curves": 1, "junctions": 0},
-    "parallel_edges": {"curves": 2, "junctions": 0},
+    "rounded_rectangle": {"curves": 1, "junctions": 0, "free_ends": 0},
+    "s_curve": {"curves": 1, "junctions": 0, "free_ends": 2},
+    "circle": {"curves": 1, "junctions": 0, "free_ends": 0},
+    "helix": {"curves": 1, "junctions": 0, "free_ends": 2},
+    "spiral": {"curves": 1, "junctions": 0, "free_ends": 2},
+    "parallel_edges": {"curves": 2, "junctions": 0, "free_ends": 4},
 }
 
 

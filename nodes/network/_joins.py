@@ -1,7 +1,7 @@
 """Private helpers of :func:`~nodes.network.recover_topology.recover_topology` that join curves
-the paper's connection radius leaves apart: continuations between facing free ends, free ends
-snapped to a junction they point at, merges of curves through smooth degree-2 junctions,
-short corner pieces of a stroke absorbed into the junction they lead to, short pieces that
+the paper's connection radius leaves apart: continuations between facing free ends, the seams
+of closed curves, free ends snapped to a junction they point at, merges of curves through
+smooth degree-2 junctions, short corner pieces of a stroke absorbed into the junction they lead to, short pieces that
 loop from a junction back to it left out, and short links between junctions collapsed.
 Written by hand: no library edits a curve network.
 """
@@ -86,6 +86,38 @@ def continuations(sampled, width: np.ndarray, conn_slot: np.ndarray, scale: floa
         if a not in used and b not in used:
             used.update((a, b))
             out.append((a, b))
+    return np.array(out, np.int64).reshape(-1, 2)
+
+
+def close_loops(sampled, width: np.ndarray, conn_slot: np.ndarray, scale: float, angle: float) -> np.ndarray:
+    """(k, 2) end-slot pairs (2c, 2c + 1) of the curves whose own two free ends face each other.
+
+    A curve is never connected to itself, so a closed stroke's curve keeps two free ends at
+    its seam. Both ends of curve c free (in no row of *conn_slot*), closer than
+    ``scale × w_c``, with outward tangents antiparallel within *angle* and (apart) each
+    pointing at the other within *angle*, as :func:`continuations` asks of two curves: the
+    curve continues through the seam, and the pair joins its ends at one node.
+    """
+    c_count = len(width)
+    taken = np.zeros(2 * c_count, bool)
+    taken[conn_slot[(conn_slot >= 0) & (conn_slot < 2 * c_count)]] = True
+    cos = np.cos(angle)
+    out = []
+    for c in np.flatnonzero(~taken[0::2] & ~taken[1::2]):
+        spline = sampled.splines[int(c)]
+        start, end = spline(0.0), spline(1.0)
+        out_start, out_end = -spline(0.0, nu=1), spline(1.0, nu=1)
+        norms = np.linalg.norm(out_start), np.linalg.norm(out_end)
+        if min(norms) <= 0:
+            continue
+        out_start, out_end = out_start / norms[0], out_end / norms[1]
+        gap = start - end
+        d = float(np.linalg.norm(gap))
+        if d >= scale * float(width[c]) or float(out_start @ out_end) > -cos:
+            continue
+        if d > 0 and (float(out_end @ gap) < cos * d or float(-out_start @ gap) < cos * d):
+            continue
+        out.append((2 * int(c), 2 * int(c) + 1))
     return np.array(out, np.int64).reshape(-1, 2)
 
 

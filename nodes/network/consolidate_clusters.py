@@ -9,7 +9,7 @@ from s2s_graph.artifacts import Ragged
 
 from ._mls import emst, mls_thin, tree_neighbourhoods
 from ._splines import check_fit_parameters, grow_fit
-from ._tree import order_piece, split_at_junctions
+from ._tree import CLOSED_MIN_LENGTH, order_piece, split_at_junctions
 from .edge_curves import EdgeCurves
 from .preprocessed_strokes import PreprocessedStrokes
 from .shape_clusters import ShapeClusters
@@ -158,8 +158,10 @@ def consolidate_clusters(
         Shortest knot span the count may reach, inkWidths of arc length, > 0.
     closed_loops : bool, default True
         Order a part that closes on itself (a circle drawn round to its start) along its tree
-        instead of between its two farthest points, which keeps only half of it. Our addition;
-        False: every part is ordered between its farthest points.
+        instead of between its two farthest points, which keeps only half of it, and correct
+        its fit's parameters on the curve itself (see ``_fit``), so the curve ends at the seam
+        instead of folding over it. Our addition; False: every part is ordered between its
+        farthest points.
     mls_iterations : int, default 3
         Maximum number of MLS passes (Lee: 2–5), >= 1.
     mls_tolerance : float, default 0.01
@@ -261,7 +263,8 @@ def consolidate_clusters(
                 chain = chain[::-1]
             ink = h / thickness_scale
             most = min(max_control_points, max(n_control_points, _DEGREE + int(_length(chain) / (min_knot_span * ink))))
-            knots, control = grow_fit(lambda n: _fit(chain, n, parameter_corrections), chain,
+            closed = closed_loops and _is_closed(chain, h)
+            knots, control = grow_fit(lambda n: _fit(chain, n, parameter_corrections, closed), chain,
                                       n_control=n_control_points, max_control=most, max_error=max_fit_error * ink,
                                       quantile=fit_quantile)
             out_cluster.append(k)
@@ -349,12 +352,24 @@ def _piece_strokes(pieces, stroke_of_point: np.ndarray, member_strokes: np.ndarr
     return out
 
 
+def _is_closed(chain: np.ndarray, radius: float) -> bool:
+    """Whether the ordered points run round a loop: ends within *radius*, and the chain longer than
+    :data:`~nodes.network._tree.CLOSED_MIN_LENGTH` radii (what ``order_piece`` reads as a closed loop)."""
+    return bool(np.linalg.norm(chain[-1] - chain[0]) <= radius and _length(chain) >= CLOSED_MIN_LENGTH * radius)
+
+
 def _length(chain: np.ndarray) -> float:
     return float(np.linalg.norm(np.diff(chain, axis=0), axis=1).sum())
 
 
-def _fit(chain: np.ndarray, n_control: int, corrections: int) -> tuple[np.ndarray, np.ndarray]:
-    """Clamped least-squares cubic B-spline of the ordered points, with parameter correction."""
+def _fit(chain: np.ndarray, n_control: int, corrections: int, closed: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Clamped least-squares cubic B-spline of the ordered points, with parameter correction.
+
+    A *closed* chain (its ends meet at the seam of a loop) is projected onto the curve itself,
+    not extended: its extension past one end runs over the other end's points, which would
+    then take parameters past it and fold the curve over the seam. A point's parameter stays
+    on its side of the seam (a jump by more than half the range is one across it), and the
+    seam points keep 0 and 1."""
     step = np.linalg.norm(np.diff(chain, axis=0), axis=1)
     s = np.concatenate([[0.0], np.cumsum(step)])
     if s[-1] <= 0:
@@ -365,10 +380,16 @@ def _fit(chain: np.ndarray, n_control: int, corrections: int) -> tuple[np.ndarra
         return _clamped(4), chain[0] + np.linspace(0.0, 1.0, 4)[:, None] * (chain[-1] - chain[0])
     # The curve is extended (its end polynomials extrapolated) so that points beyond a fitted
     # end project beyond it and the refit reaches them.
-    grid = np.linspace(-_EXTEND, 1.0 + _EXTEND, _PROJECTION_SAMPLES)
+    extend = 0.0 if closed else _EXTEND
+    grid = np.linspace(-extend, 1.0 + extend, _PROJECTION_SAMPLES)
     for _ in range(corrections):
         _, nearest = cKDTree(BSpline(*fit, _DEGREE, extrapolate=True)(grid)).query(chain)
-        u = grid[nearest]
+        if closed:
+            previous, u = u, grid[nearest]
+            u = np.clip(u - np.round(u - previous), 0.0, 1.0)
+            u[0], u[-1] = 0.0, 1.0
+        else:
+            u = grid[nearest]
         if u[-1] < u[0]:  # keep the drawing direction of the ordered points
             u = 1.0 - u
         lo, hi = u.min(), u.max()

@@ -22,7 +22,9 @@ class CurveNetwork:
     node_kind : (N,) int8
         :data:`FREE_END` (one curve end) or :data:`JUNCTION` (curve ends and/or T-splits meet).
     curve_nodes : (C, 2) int64
-        Start and end node of every curve (the curve passes through both exactly).
+        Start and end node of every curve (the curve passes through both exactly). A closed
+        curve starts and ends at one node (a row ``(n, n)``; its first and last control points
+        are equal), which counts twice in that node's degree.
     knots : Ragged of (n_i,) float64
         Clamped knot vector of each curve's degree-3 B-spline, parameter in [0, 1].
     control_points : Ragged of (n_i − 4, 3) float64, metres

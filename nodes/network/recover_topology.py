@@ -11,6 +11,7 @@ from s2s_graph.artifacts import Ragged
 
 from ._joins import (
     absorb_corner_hooks,
+    close_loops,
     collapse_short_links,
     continuations,
     drop_junction_loops,
@@ -90,6 +91,13 @@ def recover_topology(
     antiparallel, within ``continuation_angle``. Greedy, closest pair first, each end
     once. Our addition: an edge drawn as two strokes that stop short of each other by more
     than the connection radius gives two clusters and two curves.
+
+    **Closed curves.** A curve whose own two ends are still free and face each other by the
+    same test (closer than ``continuation_scale × w``, tangents within
+    ``continuation_angle``) is closed: its ends join at one node (a junction of degree 2,
+    placed as below), so the curve starts and ends there (``curve_nodes`` row ``(n, n)``, first
+    and last control points equal). Our addition: a curve is never connected to itself, and a
+    closed stroke (a rim, a circle) would otherwise keep two free ends at its seam.
 
     **Junctions.** Constrained ends and split points are nodes of the "must meet" graph
     (one edge per connection); each connected component is one junction. Its point
@@ -203,12 +211,12 @@ def recover_topology(
         1e-3, the near-paper placement, which put junctions 2–4 cm from where people's
         strokes meet.
     continuation_scale : float, default 4.0
-        Free ends facing each other (see **Continuations**) join when closer than this ×
-        the thinner curve's width, >= 0 (0: never). Our choice: a stroke continuing
+        Free ends facing each other (see **Continuations** and **Closed curves**) join when
+        closer than this × the thinner curve's width, >= 0 (0: never). Our choice: a stroke continuing
         another often stops more than the 1.5-width radius short of it.
     continuation_angle : float, default π / 6
         Largest turn between two curves for a continuation and for merging two curves at a
-        junction of degree 2, radians in [0, π / 2] (0: neither).
+        junction of degree 2, and at a closed curve's seam, radians in [0, π / 2] (0: none).
     snap_scale : float, default 4.0
         A free end joins the nearest junction within this × its width that it points at
         (see **Snapping**), >= 0 (0: never).
@@ -369,6 +377,9 @@ def recover_topology(
     if continuation_scale > 0 and continuation_angle > 0 and c_count > 1:
         extra = continuations(sampled, width, conn_slot, continuation_scale, continuation_angle)
         conn_slot = np.concatenate([conn_slot, extra]) if len(extra) else conn_slot
+    if continuation_scale > 0 and continuation_angle > 0 and c_count:
+        seams = close_loops(sampled, width, conn_slot, continuation_scale, continuation_angle)
+        conn_slot = np.concatenate([conn_slot, seams]) if len(seams) else conn_slot
     graph = sparse.csr_matrix((np.ones(len(conn_slot)), (conn_slot[:, 0], conn_slot[:, 1])), shape=(n_slots, n_slots))
     _, component = connected_components(graph, directed=False)
     constrained = np.zeros(n_slots, bool)

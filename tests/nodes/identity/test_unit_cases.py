@@ -37,6 +37,7 @@ def test_a_clean_network_comes_back_as_itself(name):
     degree = np.bincount(network.curve_nodes.ravel(), minlength=len(network.node_positions))
     assert network.n_curves == UNIT_CASES[name]["curves"]
     assert int(np.sum(degree >= 3)) == UNIT_CASES[name]["junctions"]
+    assert int(np.sum(degree == 1)) == UNIT_CASES[name]["free_ends"]
     assert _deviation(sketch, network) <= 0.5 * W
 
 

@@ -355,6 +355,9 @@ def test_a_closed_loop_gives_one_curve_round_the_whole_loop():
     curves = consolidate_clusters(strokes, make_clusters(strokes, [0]))
     assert curves.n_curves == 1 and len(curves.points[0]) == len(strokes.points[0])
     assert _gap(curves, loop) < 0.5 * W
+    # the curve ends at the seam: its parameter correction does not fold it over the seam
+    ends = _sample(curves, 0, 2)
+    assert np.linalg.norm(ends[0] - ends[1]) <= W
     half = consolidate_clusters(strokes, make_clusters(strokes, [0]), closed_loops=False)
     assert len(half.points[0]) < 0.6 * len(strokes.points[0]) and _gap(half, loop) > 0.25  # a half is lost
 

@@ -213,6 +213,49 @@ def test_a_ring_of_arcs_is_not_merged_into_one_curve():
     assert net.n_curves == 4 and np.all(net.node_kind == JUNCTION)
 
 
+def _closed_curves(polylines, n_control: int = 16) -> EdgeCurves:
+    """EdgeCurves of closed polylines fitted with *n_control* control points (a circle needs more than 6)."""
+    fitted = [_fit(p, n_control=n_control, n_points=200) for p in polylines]
+    curves = _curves(polylines)
+    return dataclasses.replace(
+        curves, knots=Ragged.from_list([f[0] for f in fitted], dtype=np.float64),
+        control_points=Ragged.from_list([f[1] for f in fitted], dtype=np.float64, width=(3,)))
+
+
+def _open_circle(gap: float, radius: float = 0.1, n: int = 400) -> np.ndarray:
+    """(n, 3) a circle drawn round from angle 0, stopping *gap* (arc, metres) short of its start."""
+    t = np.linspace(0.0, 2 * np.pi - gap / radius, n)
+    return np.stack([np.cos(t), np.sin(t), 0 * t], axis=1) * radius
+
+
+@pytest.mark.parametrize("gap", [0.0, 2 * W])
+def test_a_closed_curve_has_its_two_ends_at_one_node(gap):
+    net = recover_topology(_closed_curves([_open_circle(gap)]))
+    assert net.n_curves == 1 and len(net.node_positions) == 1
+    np.testing.assert_array_equal(net.curve_nodes, [[0, 0]])
+    np.testing.assert_array_equal(net.node_kind, [JUNCTION])
+    np.testing.assert_allclose(net.control_points[0][0], net.control_points[0][-1], rtol=0, atol=1e-12)
+    _assert_ends_on_nodes(net)
+    p = _spline(net, 0)(np.linspace(0, 1, 400))
+    assert np.abs(np.linalg.norm(p[:, :2], axis=1) - 0.1).max() < 0.5 * W
+
+
+@pytest.mark.parametrize("gap, kwargs", [(6 * W, {}), (0.0, {"continuation_scale": 0.0}),
+                                         (0.0, {"continuation_angle": 0.0})])
+def test_a_curve_whose_ends_stay_apart_is_not_closed(gap, kwargs):
+    net = recover_topology(_closed_curves([_open_circle(gap)]), **kwargs)
+    assert net.n_curves == 1 and np.all(net.node_kind == FREE_END) and len(net.node_kind) == 2
+
+
+def test_a_hairpin_whose_ends_lie_side_by_side_is_not_closed():
+    # the two ends are 2 widths apart but point the same way: no seam
+    t = np.linspace(0.0, np.pi, 100)
+    bend = np.stack([0.2 + W * np.sin(t), W * np.cos(t), 0 * t], axis=1)
+    hairpin = np.concatenate([_seg([0, W, 0], [0.2, W, 0]), bend[1:-1], _seg([0.2, -W, 0], [0, -W, 0])])
+    net = recover_topology(_closed_curves([hairpin]))
+    assert net.n_curves == 1 and np.all(net.node_kind == FREE_END) and len(net.node_kind) == 2
+
+
 def test_t_junction_splits_the_crossbar_and_three_curves_meet():
     lines = [_seg([-0.1, 0, 0], [0.1, 0, 0]), _seg([0, W, 0], [0, 0.2, 0])]
     net = recover_topology(_curves(lines), regularization=PAPER)

@@ -1,9 +1,11 @@
 """``s2s evaluate --identity``: inputs that are already clean curve networks, reconstructed and scored.
 
-Two sets: every sketch of the dataset variant with its GT edges drawn as exact strokes (the
-``identity`` job, scored against its ground truth), and the CASSIE tuning set read as CASSIE's own
-neatened curves (the ``cassie`` job with ``import_sketch.cassie_curves=neatened``, scored against
-its sketch graph, plus how much of the input lies on a curve).
+Three sets: the hand-made cases (the ``identity-unit`` job: each checked against the curves,
+junctions and free ends it is, and the half-width deviation target), every sketch of the dataset
+variant with its GT edges drawn as exact strokes (the ``identity`` job, scored against its ground
+truth), and the CASSIE tuning set read as CASSIE's own neatened curves (the ``cassie`` job with
+``import_sketch.cassie_curves=neatened``, scored against its sketch graph, plus how much of the
+input lies on a curve).
 """
 from __future__ import annotations
 
@@ -11,7 +13,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from s2s_graph.cli import scheduler_from_args
+from s2s_graph.cli import scheduler_from_args, store_from_args
 from s2s_graph.errors import S2SError
 from s2s_graph.executor import run
 from s2s_graph.params import overrides_from
@@ -21,6 +23,21 @@ from .dataset_variants import dataset_job, run_variant_targets, stored_artifact
 #: Per dataset sketch: what the identity table shows.
 EXACT_KEYS = ("cluster_ari", "junction_f1", "edge_f1", "curve_deviation", "curve_deviation_max", "n_gt_edges",
               "n_curves", "n_gt_vertices", "n_nodes")
+
+
+def unit_cases_section(args: argparse.Namespace, *, progress: bool) -> dict[str, Any]:
+    """The ``identity-unit`` job: every hand-made case's check (``unit_case_table``)."""
+    from .identity import unit_job
+
+    job = unit_job()
+    ours = {n: p for n, p in overrides_from(args.sets, args.params).items() if n in job.pipeline.nodes}
+    store = store_from_args(args)
+    record = run(job, store, ours, scheduler=scheduler_from_args(args), progress=progress)
+    failed = [e for e in record["executions"] if e["status"] == "failed"]
+    if failed:
+        raise S2SError(f"identity-unit: {len(failed)} executions failed, first {failed[0]['item']}/"
+                       f"{failed[0]['node']}: {failed[0]['error']}")
+    return {"run_id": record["run_id"], **stored_artifact(store, record, "*", "unit_cases")}
 
 
 def exact_edges_section(args: argparse.Namespace, *, progress: bool) -> dict[str, Any]:
@@ -69,8 +86,9 @@ def neatened_cassie_section(args: argparse.Namespace, directory: Path, *, progre
 
 
 def identity_report(args: argparse.Namespace, *, progress: bool = True) -> dict[str, Any]:
-    """Both identity sets (the CASSIE one when ``args.cassie_tuning`` holds sketches, else None)."""
+    """The three identity sets (the CASSIE one when ``args.cassie_tuning`` holds sketches, else None)."""
     tuning = Path(args.cassie_tuning)
     cassie = (neatened_cassie_section(args, tuning, progress=progress) if (tuning / "sketch_history").is_dir()
               else None)
-    return {"exact_edges": exact_edges_section(args, progress=progress), "cassie_neatened": cassie}
+    return {"unit_cases": unit_cases_section(args, progress=progress),
+            "exact_edges": exact_edges_section(args, progress=progress), "cassie_neatened": cassie}

@@ -14,6 +14,7 @@ JOBS: dict[str, str] = {
     "cassie": "pipelines.cassie:cassie_job",
     "calibrate": "pipelines.calibrate:calibrate_job",
     "identity": "pipelines.identity:identity_job",
+    "identity-unit": "pipelines.identity:unit_job",
     "reconstruct": "pipelines.reconstruct:reconstruct_job",
     "reconstruct-dataset": "pipelines.reconstruct:reconstruct_dataset_job",
     "toy": "pipelines.toy:toy_job",

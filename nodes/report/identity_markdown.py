@@ -5,19 +5,21 @@ from typing import Any
 
 
 def identity_markdown(report: dict[str, Any]) -> str:
-    """Markdown of :func:`pipelines.cli_identity.identity_report`'s result: one table per set.
+    """Markdown of :func:`pipelines.cli_identity.identity_report`'s result: the hand-made cases, one
+    section each, then one table per other set.
 
     Parameters
     ----------
     report : dict
-        ``{"exact_edges": {...}, "cassie_neatened": {...} or None}``.
+        ``{"unit_cases": {...} (optional), "exact_edges": {...}, "cassie_neatened": {...} or None}``.
 
     Returns
     -------
     str
     """
+    lines = unit_case_lines(report["unit_cases"]) + [""] if report.get("unit_cases") else []
     exact = report["exact_edges"]
-    lines = [f"## Identity: {exact['dataset']}'s GT edges drawn as exact strokes ({exact['n_sketches']} sketches)", "",
+    lines += [f"## Identity: {exact['dataset']}'s GT edges drawn as exact strokes ({exact['n_sketches']} sketches)", "",
              "| sketch | GT edges / our curves | GT vertices / our nodes | Shape ARI | junction F1 | edge F1 | "
              "curve deviation, widths (mean / max) |", "|---|---|---|---|---|---|---|"]
     for r in exact["sketches"]:
@@ -47,3 +49,28 @@ def identity_markdown(report: dict[str, Any]) -> str:
                  f"{f(m['segment_precision'])} / {f(m['segment_recall'])} / {f(m['segment_f1'])} | {f(m['patch_f1'])} | "
                  f"{m['share_within']:.3f} | {100 * m['max_distance']:.1f} (max) |")
     return "\n".join(lines) + "\n"
+
+
+#: The counts a hand-made case is checked on, with their row labels.
+_COUNTS = (("curves", "curves"), ("junctions", "junctions (degree ≥ 3)"), ("free_ends", "free ends"))
+
+
+def unit_case_lines(unit: dict[str, Any]) -> list[str]:
+    """Markdown lines of the hand-made cases (``unit_case_table``'s result): a section per case with
+    its expected and found counts, largest deviation and control points, each marked pass / fail."""
+    def verdict(ok: bool) -> str:
+        return "pass" if ok else "**fail**"
+
+    lines = [f"## Identity: hand-made clean networks ({unit['n_passed']} of {unit['n_cases']} pass)"]
+    for case in unit["cases"]:
+        checks = case["checks"]
+        lines += ["", f"### {case['case']}: {verdict(case['passed'])}", "", "| | expected | found | |", "|---|---|---|---|"]
+        lines += [f"| {label} | {case['expected'][key]} | {case['found'][key]} | {verdict(checks[key])} |"
+                  for key, label in _COUNTS]
+        lines.append(f"| largest deviation, widths | ≤ {case['max_deviation']:.2f} | {case['deviation']:.2f} | "
+                     f"{verdict(checks['deviation'])} |")
+        lines += ["", f"Closed curves: {case['found']['closed']}; control points per curve: "
+                      f"{', '.join(str(n) for n in case['control_points']) or 'none'}; deviation of the input from "
+                      f"the curves {case['deviation_of_input']:.2f}, of the curves from the input "
+                      f"{case['deviation_of_curves']:.2f} widths."]
+    return lines

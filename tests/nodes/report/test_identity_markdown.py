@@ -24,3 +24,22 @@ def test_both_sets_as_tables():
 def test_without_cassie_says_so():
     text = identity_markdown({"exact_edges": EXACT, "cassie_neatened": None})
     assert text.endswith("CASSIE tuning set absent: no neatened-curves identity set.\n")
+
+
+def _case(name: str, passed: bool, deviation: float) -> dict:
+    found = {"curves": 1, "junctions": 0, "free_ends": 0 if passed else 2, "closed": 1 if passed else 0}
+    return {"case": name, "width": 0.01, "expected": {"curves": 1, "junctions": 0, "free_ends": 0}, "found": found,
+            "control_points": [9], "deviation": deviation, "deviation_of_input": deviation,
+            "deviation_of_curves": 0.1, "max_deviation": 0.5,
+            "checks": {"curves": True, "junctions": True, "free_ends": passed, "deviation": deviation <= 0.5},
+            "passed": passed and deviation <= 0.5}
+
+
+def test_the_hand_made_cases_come_first_one_section_each():
+    unit = {"n_cases": 2, "n_passed": 1, "cases": [_case("circle", True, 0.3), _case("spiral", False, 8.04)]}
+    text = identity_markdown({"unit_cases": unit, "exact_edges": EXACT, "cassie_neatened": None})
+    assert text.startswith("## Identity: hand-made clean networks (1 of 2 pass)\n\n### circle: pass\n")
+    assert "| free ends | 0 | 0 | pass |" in text and "| free ends | 0 | 2 | **fail** |" in text
+    assert "### spiral: **fail**" in text and "| largest deviation, widths | ≤ 0.50 | 8.04 | **fail** |" in text
+    assert "Closed curves: 1; control points per curve: 9;" in text
+    assert text.index("### spiral") < text.index("## Identity: mrsketch47's GT edges")

@@ -89,6 +89,16 @@ def continuations(sampled, width: np.ndarray, conn_slot: np.ndarray, scale: floa
     return np.array(out, np.int64).reshape(-1, 2)
 
 
+def seam_nodes(ends) -> frozenset[int]:
+    """The nodes where only the two ends of one piece meet (a closed curve's seam), from the
+    pieces' (start node, end node) pairs."""
+    count: dict[int, int] = {}
+    for a, b in ends:
+        count[a] = count.get(a, 0) + 1
+        count[b] = count.get(b, 0) + 1
+    return frozenset(a for a, b in ends if a == b and count[a] == 2)
+
+
 def close_loops(sampled, width: np.ndarray, conn_slot: np.ndarray, scale: float, angle: float) -> np.ndarray:
     """(k, 2) end-slot pairs (2c, 2c + 1) of the curves whose own two free ends face each other.
 
@@ -236,11 +246,12 @@ def merge_chains(pieces, ends, kinds, sampled, angle: float) -> list[list[tuple[
 
 
 def fit_chain(chain, ends, polylines, positions, pieces, spacing, width, curves, *, n_control: int,
-              max_fit_error: float, max_control: int):
+              max_fit_error: float, max_control: int, seams: frozenset[int] = frozenset()):
     """(start node, end node, knots, control points, width, stroke ids) of the curve through
     *chain* (control points added up to *max_control* until it lies within *max_fit_error* ×
     its width of the pieces, see ``fit_pinned_within``), or None when a chain of several pieces
-    still cannot be followed within half its width."""
+    still cannot be followed within half its width. A piece from and back to a node of *seams*
+    is a closed curve whose tangent continues through that node."""
     parts, nodes = [], []
     for row, reverse in chain:
         a, b = ends[row]
@@ -255,7 +266,8 @@ def fit_chain(chain, ends, polylines, positions, pieces, spacing, width, curves,
         float(np.average(width[[pieces[r][0] for r in rows]], weights=np.maximum(lengths, 1e-300)))
     h = float(min(spacing[pieces[r][0]] for r in rows))
     knots, control = fit_pinned_within(path[1:-1], positions[start], positions[end], h, n_control=n_control,
-                                       max_error=max_fit_error * w, max_control=max_control)
+                                       max_error=max_fit_error * w, max_control=max_control,
+                                       smooth_seam=len(chain) == 1 and start == end and start in seams)
     if len(chain) > 1 and fit_gap(knots, control, path) > 0.5 * w:
         return None
     if len(chain) == 1:

@@ -154,7 +154,8 @@ def clamped_knots(n_control_points: int) -> np.ndarray:
 
 
 def fit_pinned_within(polyline: np.ndarray, start: np.ndarray, end: np.ndarray, spacing: float, *,
-                      n_control: int, max_error: float, max_control: int) -> tuple[np.ndarray, np.ndarray]:
+                      n_control: int, max_error: float, max_control: int,
+                      smooth_seam: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """(knots, control points) of :func:`fit_pinned` with as few control points as
     :func:`~nodes.network._splines.grow_fit` needs to lie within *max_error* (metres) of every
     point of ``[start, *polyline, end]``; *max_error* 0 keeps *n_control* (the paper's count)."""
@@ -162,18 +163,22 @@ def fit_pinned_within(polyline: np.ndarray, start: np.ndarray, end: np.ndarray, 
 
     def fit_with(n: int) -> tuple[np.ndarray, np.ndarray]:
         knots = clamped_knots(n)
-        return knots, fit_pinned(polyline, start, end, knots, spacing)
+        return knots, fit_pinned(polyline, start, end, knots, spacing, smooth_seam=smooth_seam)
 
     return grow_fit(fit_with, path, n_control=n_control, max_control=max_control, max_error=max_error)
 
 
 def fit_pinned(polyline: np.ndarray, start: np.ndarray, end: np.ndarray, knots: np.ndarray,
-               spacing: float) -> np.ndarray:
+               spacing: float, *, smooth_seam: bool = False) -> np.ndarray:
     """Control points of a clamped cubic B-spline through ``start`` and ``end`` exactly.
 
     ``[start, *polyline, end]`` is resampled at uniform arc length (chord-length
     parameterisation, at least 2 samples per control point) and the interior control
-    points are the least-squares fit to it with the two end control points pinned.
+    points are the least-squares fit to it with the two end control points pinned. With
+    *smooth_seam* (a closed curve, ``start`` equal to ``end``, on the uniform knots of
+    :func:`clamped_knots`, at least 5 control points) the tangent also continues through the
+    seam: the end derivatives ``3 (P_1 − P_0) / Δ`` and ``3 (P_{n−1} − P_{n−2}) / Δ`` (Δ the
+    equal first and last knot spans) are equal, so ``P_{n−2} = 2 P_0 − P_1`` is substituted.
     """
     n_cp = len(knots) - 4
     path = np.concatenate([start[None], polyline, end[None]])
@@ -188,5 +193,13 @@ def fit_pinned(polyline: np.ndarray, start: np.ndarray, end: np.ndarray, knots: 
     y = np.stack([np.interp(x * s[-1], s, path[:, k]) for k in range(3)], axis=1)
     basis = BSpline.design_matrix(x, knots, 3).toarray()
     rhs = y - np.outer(basis[:, 0], start) - np.outer(basis[:, -1], end)
-    interior, *_ = np.linalg.lstsq(basis[:, 1:-1], rhs, rcond=None)
+    if smooth_seam and n_cp >= 5:
+        # P_{n-2} = 2 P_0 - P_1: its column moves onto P_1's (minus) and onto the pinned side (2 P_0).
+        rhs -= 2.0 * np.outer(basis[:, -2], start)
+        free = basis[:, 1:-2].copy()
+        free[:, 0] -= basis[:, -2]
+        interior, *_ = np.linalg.lstsq(free, rhs, rcond=None)
+        interior = np.concatenate([interior, (2.0 * start - interior[0])[None]])
+    else:
+        interior, *_ = np.linalg.lstsq(basis[:, 1:-1], rhs, rcond=None)
     return np.concatenate([start[None], interior, end[None]]).astype(np.float64)

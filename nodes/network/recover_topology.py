@@ -18,6 +18,7 @@ from ._joins import (
     fit_chain,
     merge_chains,
     reach_free_ends,
+    seam_nodes,
     snap_free_ends,
 )
 from ._junctions import (
@@ -96,8 +97,10 @@ def recover_topology(
     same test (closer than ``continuation_scale × w``, tangents within
     ``continuation_angle``) is closed: its ends join at one node (a junction of degree 2,
     placed as below), so the curve starts and ends there (``curve_nodes`` row ``(n, n)``, first
-    and last control points equal). Our addition: a curve is never connected to itself, and a
-    closed stroke (a rim, a circle) would otherwise keep two free ends at its seam.
+    and last control points equal); its refit keeps the tangent continuous through that seam
+    (the second and second-last control points mirror each other about it, with at least 5
+    control points). Our addition: a curve is never connected to itself, and a closed stroke (a
+    rim, a circle) would otherwise keep two free ends at its seam.
 
     **Junctions.** Constrained ends and split points are nodes of the "must meet" graph
     (one edge per connection); each connected component is one junction. Its point
@@ -455,7 +458,8 @@ def recover_topology(
     if link_scale > 0 and JUNCTION in kinds:
         pieces, ends, polylines = collapse_short_links(pieces, ends, polylines, positions, kinds, terms, width,
                                                        link_scale, place)
-    fit = {"n_control": n_control_points, "max_fit_error": max_fit_error, "max_control": max_control_points}
+    fit = {"n_control": n_control_points, "max_fit_error": max_fit_error, "max_control": max_control_points,
+           "seams": seam_nodes(ends)}
     chains = merge_chains(pieces, ends, kinds, sampled, continuation_angle)
     rows: list[tuple[int, int, np.ndarray, np.ndarray, float, np.ndarray]] = []  # start, end, knots, control, width, strokes
     for chain in chains:

@@ -238,6 +238,8 @@ def test_a_closed_curve_has_its_two_ends_at_one_node(gap):
     _assert_ends_on_nodes(net)
     p = _spline(net, 0)(np.linspace(0, 1, 400))
     assert np.abs(np.linalg.norm(p[:, :2], axis=1) - 0.1).max() < 0.5 * W
+    # the tangent continues through the seam (C1 there)
+    np.testing.assert_allclose(_spline(net, 0)(0.0, nu=1), _spline(net, 0)(1.0, nu=1), rtol=1e-9, atol=1e-12)
 
 
 @pytest.mark.parametrize("gap, kwargs", [(6 * W, {}), (0.0, {"continuation_scale": 0.0}),

@@ -176,7 +176,7 @@ def preprocess_shape_strokes(
         Longest end hook in inkWidths, > 0. Our addition: 40, well above the hooks of the
         simulator's models (up to 9 inkWidths). A tenth of a long curved stroke (a circle, a
         helix, a rounded outline) turns by more than ``hook_angle`` without any hook, and
-        that tenth would be trimmed as one.
+        that tenth would be trimmed as one (the sharp corner a hook must hold keeps it too).
     corner_angle : float, radians
         Cut a stroke where it turns by more than this over ``corner_window`` on either side,
         in (0, π] (π: never). Our choice: π / 5 (36°), below the 90° corners of boxes and the

@@ -77,7 +77,11 @@ def evaluate_network(
     nodes are all network nodes, free ends included (a recovered free end should match a
     GT vertex of degree 1). They are matched one-to-one by the Hungarian method on their
     distances, pairs farther than τ excluded (the most pairs, then the least total
-    distance). Precision = matched / nodes, recall = matched / GT vertices, F1.
+    distance). Precision = matched / nodes, recall = matched / GT vertices, F1. The seam of
+    a closed loop is one point anywhere on it: the distance between a *seam node* (where only
+    the two ends of one closed curve meet) and a *seam vertex* (the vertex of a closed GT edge
+    with no other edge) is the vertex's distance to that curve (its ``samples`` points as a
+    closed polyline), not to the node.
 
     **Edges.** The recovered curves are grouped into *chains*: maximal paths through
     nodes of degree 2 that are not matched to a GT vertex (a matched degree-2 node is a
@@ -173,7 +177,10 @@ def evaluate_network(
     degree = np.bincount(edge_vertices.ravel(), minlength=len(gt.vertices))
     gt_vertex_ids = np.flatnonzero(degree >= 1)
     nodes = np.asarray(network.node_positions, np.float64)
-    pairs = match_within(cdist(np.asarray(gt.vertices, np.float64)[gt_vertex_ids], nodes), tau) \
+    curve_nodes = np.asarray(network.curve_nodes, np.int64).reshape(-1, 2)
+    points = [sample_curve(t, p, samples) for t, p in zip(knots, control)]
+    pairs = match_within(_vertex_node_distances(np.asarray(gt.vertices, np.float64), gt_vertex_ids, edge_vertices,
+                                                nodes, curve_nodes, points), tau) \
         if len(gt_vertex_ids) and n_nodes else np.zeros((0, 2), np.int64)
     node_of_vertex = {int(gt_vertex_ids[i]): int(j) for i, j in pairs}
     matched_node = np.zeros(n_nodes, bool)
@@ -186,8 +193,6 @@ def evaluate_network(
                    "junction_f1": f1(precision, recall), "n_matched_junctions": len(pairs)})
 
     # Edges.
-    points = [sample_curve(t, p, samples) for t, p in zip(knots, control)]
-    curve_nodes = np.asarray(network.curve_nodes, np.int64).reshape(-1, 2)
     chain_list = chains(curve_nodes, n_nodes, matched_node)
     deviation = np.full((len(chain_list), gt.n_edges), np.inf)
     for k, (start, end, sequence) in enumerate(chain_list):
@@ -215,6 +220,22 @@ def evaluate_network(
     else:
         result.update({"curve_deviation": 0.0, "curve_deviation_max": 0.0, "curve_deviation_ink": 0.0})
     return {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in result.items()}
+
+
+def _vertex_node_distances(vertices: np.ndarray, vertex_ids: np.ndarray, edge_vertices: np.ndarray,
+                           nodes: np.ndarray, curve_nodes: np.ndarray, points: list[np.ndarray]) -> np.ndarray:
+    """(len(vertex_ids), N) metres between the GT vertices *vertex_ids* and the network nodes; for
+    a seam vertex and a seam node (see **Junctions**) the vertex's distance to the node's closed
+    curve (*points*: its samples)."""
+    distance = cdist(vertices[vertex_ids], nodes)
+    closed_edge = edge_vertices[:, 0] == edge_vertices[:, 1]
+    edges_at = np.bincount(edge_vertices.ravel(), minlength=len(vertices))
+    seam_vertex = np.flatnonzero(np.isin(vertex_ids, edge_vertices[closed_edge, 0]) & (edges_at[vertex_ids] == 2))
+    ends_at = np.bincount(curve_nodes.ravel(), minlength=len(nodes))
+    for c in np.flatnonzero((curve_nodes[:, 0] == curve_nodes[:, 1]) & (ends_at[curve_nodes[:, 0]] == 2)):
+        loop = np.concatenate([points[c], points[c][:1]])
+        distance[seam_vertex, curve_nodes[c, 0]] = distance_to_polyline(vertices[vertex_ids[seam_vertex]], loop)
+    return distance
 
 
 def _cluster_scores(clusters: ShapeClusters, strokes: PreprocessedStrokes, sketch: Sketch,

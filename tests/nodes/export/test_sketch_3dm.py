@@ -8,11 +8,13 @@ import warnings
 import numpy as np
 import pytest
 import rhino3dm
-from scipy.interpolate import BSpline
+from scipy.interpolate import BSpline, make_lsq_spline
 
 from nodes.export.network_json import network_json
 from nodes.export.sketch_3dm import LAYERS, _fixed_revision_times, sketch_3dm
-from nodes.network.curve_network import JUNCTION
+from nodes.network.curve_network import JUNCTION, CurveNetwork
+from nodes.surface.patches import Patches
+from s2s_graph.artifacts import Ragged
 from tests.nodes.features.helpers import make_sketch
 
 from .helpers import box_case, stroke_types, three_node_network, wall_case
@@ -173,3 +175,25 @@ def _invalid():
 def test_invalid_inputs_are_rejected(replace, match):
     with pytest.raises(ValueError, match=match):
         _export(wall_case(), **replace)
+
+
+def test_a_closed_curve_is_a_closed_nurbs_curve():
+    # a closed network curve starts and ends at one node: Rhino reads it as closed
+    case = box_case()
+    u = np.linspace(0.0, 1.0, 400)
+    circle = np.column_stack([np.cos(2 * np.pi * u), np.sin(2 * np.pi * u), 0 * u]) * 0.5
+    knots = np.concatenate([np.zeros(4), np.linspace(0, 1, 10)[1:-1], np.ones(4)])
+    control = np.asarray(make_lsq_spline(u, circle, knots, 3).c)
+    control[-1] = control[0]
+    network = CurveNetwork(node_positions=control[:1].copy(), node_kind=np.array([JUNCTION], np.int8),
+                           curve_nodes=np.array([[0, 0]]), knots=Ragged.from_list([knots]),
+                           control_points=Ragged.from_list([control], width=(3,)), width=np.array([0.01]),
+                           strokes=Ragged.from_list([np.asarray(case.sketch.stroke_id[:1])], dtype=np.int64))
+    none = Ragged.from_list([], dtype=np.int64)
+    patches = Patches(vertices=np.zeros((0, 3)), triangles=np.zeros((0, 3), np.int64),
+                      triangle_patch=np.zeros(0, np.int64), patch_face=np.zeros(0, np.int64), patch_curves=none,
+                      hole_curves=none, hole_patch=np.zeros(0, np.int64), patch_cluster=np.zeros(0, np.int64),
+                      patch_canvas_type=np.zeros(0, np.int8))
+    model = rhino3dm.File3dm.FromByteArray(_export(case, network=network, patches=patches))
+    (curve,) = _objects(model, "Curves")
+    assert curve.Geometry.IsClosed and len(curve.Geometry.Points) == len(control)

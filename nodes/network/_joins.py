@@ -1,7 +1,7 @@
 """Private helpers of :func:`~nodes.network.recover_topology.recover_topology` that join curves
-the paper's connection radius leaves apart: continuations between facing free ends, free ends
-snapped to a junction they point at, merges of curves through smooth degree-2 junctions,
-short corner pieces of a stroke absorbed into the junction they lead to, short pieces that
+the paper's connection radius leaves apart: continuations between facing free ends, the seams
+of closed curves, free ends snapped to a junction they point at, merges of curves through
+smooth degree-2 junctions, short corner pieces of a stroke absorbed into the junction they lead to, short pieces that
 loop from a junction back to it left out, and short links between junctions collapsed.
 Written by hand: no library edits a curve network.
 """
@@ -86,6 +86,48 @@ def continuations(sampled, width: np.ndarray, conn_slot: np.ndarray, scale: floa
         if a not in used and b not in used:
             used.update((a, b))
             out.append((a, b))
+    return np.array(out, np.int64).reshape(-1, 2)
+
+
+def seam_nodes(ends) -> frozenset[int]:
+    """The nodes where only the two ends of one piece meet (a closed curve's seam), from the
+    pieces' (start node, end node) pairs."""
+    count: dict[int, int] = {}
+    for a, b in ends:
+        count[a] = count.get(a, 0) + 1
+        count[b] = count.get(b, 0) + 1
+    return frozenset(a for a, b in ends if a == b and count[a] == 2)
+
+
+def close_loops(sampled, width: np.ndarray, conn_slot: np.ndarray, scale: float, angle: float) -> np.ndarray:
+    """(k, 2) end-slot pairs (2c, 2c + 1) of the curves whose own two free ends face each other.
+
+    A curve is never connected to itself, so a closed stroke's curve keeps two free ends at
+    its seam. Both ends of curve c free (in no row of *conn_slot*), closer than
+    ``scale × w_c``, with outward tangents antiparallel within *angle* and (apart) each
+    pointing at the other within *angle*, as :func:`continuations` asks of two curves: the
+    curve continues through the seam, and the pair joins its ends at one node.
+    """
+    c_count = len(width)
+    taken = np.zeros(2 * c_count, bool)
+    taken[conn_slot[(conn_slot >= 0) & (conn_slot < 2 * c_count)]] = True
+    cos = np.cos(angle)
+    out = []
+    for c in np.flatnonzero(~taken[0::2] & ~taken[1::2]):
+        spline = sampled.splines[int(c)]
+        start, end = spline(0.0), spline(1.0)
+        out_start, out_end = -spline(0.0, nu=1), spline(1.0, nu=1)
+        norms = np.linalg.norm(out_start), np.linalg.norm(out_end)
+        if min(norms) <= 0:
+            continue
+        out_start, out_end = out_start / norms[0], out_end / norms[1]
+        gap = start - end
+        d = float(np.linalg.norm(gap))
+        if d >= scale * float(width[c]) or float(out_start @ out_end) > -cos:
+            continue
+        if d > 0 and (float(out_end @ gap) < cos * d or float(-out_start @ gap) < cos * d):
+            continue
+        out.append((2 * int(c), 2 * int(c) + 1))
     return np.array(out, np.int64).reshape(-1, 2)
 
 
@@ -204,11 +246,12 @@ def merge_chains(pieces, ends, kinds, sampled, angle: float) -> list[list[tuple[
 
 
 def fit_chain(chain, ends, polylines, positions, pieces, spacing, width, curves, *, n_control: int,
-              max_fit_error: float, max_control: int):
+              max_fit_error: float, max_control: int, seams: frozenset[int] = frozenset()):
     """(start node, end node, knots, control points, width, stroke ids) of the curve through
     *chain* (control points added up to *max_control* until it lies within *max_fit_error* ×
     its width of the pieces, see ``fit_pinned_within``), or None when a chain of several pieces
-    still cannot be followed within half its width."""
+    still cannot be followed within half its width. A piece from and back to a node of *seams*
+    is a closed curve whose tangent continues through that node."""
     parts, nodes = [], []
     for row, reverse in chain:
         a, b = ends[row]
@@ -223,7 +266,8 @@ def fit_chain(chain, ends, polylines, positions, pieces, spacing, width, curves,
         float(np.average(width[[pieces[r][0] for r in rows]], weights=np.maximum(lengths, 1e-300)))
     h = float(min(spacing[pieces[r][0]] for r in rows))
     knots, control = fit_pinned_within(path[1:-1], positions[start], positions[end], h, n_control=n_control,
-                                       max_error=max_fit_error * w, max_control=max_control)
+                                       max_error=max_fit_error * w, max_control=max_control,
+                                       smooth_seam=len(chain) == 1 and start == end and start in seams)
     if len(chain) > 1 and fit_gap(knots, control, path) > 0.5 * w:
         return None
     if len(chain) == 1:

@@ -17,7 +17,13 @@ is not published in detail; the choices below are ours (each also stated where i
 * **End hooks** — at each end, a vertex *c* with arc ≤ ``min(hook_length · L,
   hook_max_length · inkWidth)`` from that end (L the filtered length) and chord ≥ :data:`_HOOK_MIN_CHORD` · inkWidth from the endpoint is a
   corner candidate; its turning angle is the angle between the end chord (endpoint → c) and
-  the body chord (c → the vertex that arc further in). The candidate with the
+  the body chord (c → the vertex that arc further in). A hook is a short sharp turn, so the
+  stretch from the endpoint to the body chord's far vertex must hold a corner: a vertex whose
+  chords over :data:`_HOOK_CORNER_ARC` · inkWidth of arc before and after it (at most up to
+  the stroke's ends) turn by at least :data:`_HOOK_SHARPNESS` of the candidate's turning
+  angle. A smooth end that keeps curving one way (the tight inner turn of a spiral, the end of
+  a small circle) turns by more than ``hook_angle`` over the window too, but nowhere by much
+  over those short chords. The candidate with the
   largest angle is the hook's corner when that angle exceeds ``hook_angle``; the vertices
   beyond it are trimmed, so the corner becomes the new endpoint.
 * **Corners** — a stroke is cut at its C0 corners into pieces, each then fitted, resampled
@@ -94,6 +100,14 @@ from .preprocessed_strokes import PreprocessedStrokes
 #: end pieces are invisible under the ink and would let vertex jitter at a slow start pass for
 #: a hook. Our choice.
 _HOOK_MIN_CHORD = 0.5
+#: A hook holds a corner that turns by at least :data:`_HOOK_SHARPNESS` of the hook's turning angle
+#: between the chords over this arc length, × inkWidth, on either side of it. The simulator's hooks are
+#: straight pieces at a C0 corner (all their turn lies there); a hook rounded over a radius of
+#: up to about 2 widths still turns by half its angle within 2 widths, while a smooth curve of
+#: radius R widths turns by 2 / R there (0.4 rad at the 5 widths of a tight spiral turn). Our
+#: choices.
+_HOOK_CORNER_ARC = 2.0
+_HOOK_SHARPNESS = 0.5
 #: Arc-length evaluations of a fitted spline per knot span (the length integral is the length
 #: of this polyline; relative error ~1e-5 for a span turning by 90°). A precision setting.
 _ARC_SAMPLES_PER_SPAN = 32
@@ -162,7 +176,7 @@ def preprocess_shape_strokes(
         Longest end hook in inkWidths, > 0. Our addition: 40, well above the hooks of the
         simulator's models (up to 9 inkWidths). A tenth of a long curved stroke (a circle, a
         helix, a rounded outline) turns by more than ``hook_angle`` without any hook, and
-        that tenth would be trimmed as one.
+        that tenth would be trimmed as one (the sharp corner a hook must hold keeps it too).
     corner_angle : float, radians
         Cut a stroke where it turns by more than this over ``corner_window`` on either side,
         in (0, π] (π: never). Our choice: π / 5 (36°), below the 90° corners of boxes and the
@@ -402,6 +416,12 @@ def _trim_hooks(p: np.ndarray, owner: np.ndarray, n: int, width: np.ndarray, hoo
     glob = arc + base[owner]
     window = np.minimum(hook_length * total, hook_max_length * width)[owner]
     j = np.arange(len(p))
+    turn = _corner_turn(p, glob, owner, f, l_, _HOOK_CORNER_ARC * width[owner])
+    # The sharpest corner from each vertex to the stroke's start / end (segmented running
+    # maxima: the turns lie in [0, π], so an offset of 4 per stroke keeps the strokes apart).
+    offset = 4.0 * owner
+    sharpest_before = np.maximum.accumulate(turn + offset) - offset
+    sharpest_after = np.maximum.accumulate((turn - offset)[::-1])[::-1] + offset
     lo_cut = f.copy()
     hi_cut = l_.copy()
     for side in (0, 1):
@@ -421,8 +441,12 @@ def _trim_hooks(p: np.ndarray, owner: np.ndarray, n: int, width: np.ndarray, hoo
         c = np.flatnonzero(cand)
         if c.size == 0:
             continue
-        cos = np.einsum("ij,ij->i", hook[c], body[c]) / (hook_norm[c] * body_norm[c])
-        angle = np.arccos(np.clip(cos, -1.0, 1.0))
+        angle = _angle_between(hook[c], body[c])
+        corner = sharpest_before[b[c]] if side == 0 else sharpest_after[b[c]]  # from the endpoint to b
+        sharp = corner >= _HOOK_SHARPNESS * angle
+        c, angle = c[sharp], angle[sharp]
+        if c.size == 0:
+            continue
         # Largest angle per stroke (ties: the vertex nearest the end).
         order = np.lexsort((c if side == 0 else -c, -angle, owner[c]))
         best = order[np.concatenate([[True], owner[c][order][1:] != owner[c][order][:-1]])]
@@ -433,6 +457,30 @@ def _trim_hooks(p: np.ndarray, owner: np.ndarray, n: int, width: np.ndarray, hoo
         else:
             hi_cut[strokes] = c[hooked]
     return (j >= lo_cut[owner]) & (j <= hi_cut[owner])
+
+
+def _angle_between(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(k,) radians in [0, π] between the rows of *a* and *b* (k, 3), none of zero length."""
+    cos = np.einsum("ij,ij->i", a, b) / (np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1))
+    return np.arccos(np.clip(cos, -1.0, 1.0))
+
+
+def _corner_turn(p: np.ndarray, glob: np.ndarray, owner: np.ndarray, first: np.ndarray, last: np.ndarray,
+                 arc: np.ndarray) -> np.ndarray:
+    """(V,) radians: the turn at every vertex between the chords from the vertex *arc* (V,) metres
+    before it (at most its stroke's first vertex) and to the one *arc* after it (at most its
+    last); 0 at the strokes' ends. *glob* is the arc length along all strokes one after the
+    other, *first* / *last* (n,) the strokes' first and last vertex indices."""
+    j = np.arange(len(p))
+    inner = np.flatnonzero((j > first[owner]) & (j < last[owner]))
+    stroke = owner[inner]
+    before = np.maximum(np.searchsorted(glob, glob[inner] - arc[inner], side="right") - 1, first[stroke])
+    after = np.minimum(np.searchsorted(glob, glob[inner] + arc[inner], side="left"), last[stroke])
+    incoming, outgoing = p[inner] - p[before], p[after] - p[inner]
+    turn = np.zeros(len(p))
+    fine = (np.linalg.norm(incoming, axis=1) > ZERO_LENGTH) & (np.linalg.norm(outgoing, axis=1) > ZERO_LENGTH)
+    turn[inner[fine]] = _angle_between(incoming[fine], outgoing[fine])
+    return turn
 
 
 # --------------------------------------------------------------------------- spline

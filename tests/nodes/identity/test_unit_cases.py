@@ -30,14 +30,14 @@ def _deviation(sketch, network) -> float:
                float(cKDTree(sketch.positions).query(curves)[0].max()))
 
 
-# the spiral's tight inner turn is read as an end hook (shorter than hook_max_length): not asserted here
-@pytest.mark.parametrize("name", ["rounded_rectangle", "s_curve", "circle", "helix", "parallel_edges"])
+@pytest.mark.parametrize("name", list(UNIT_CASES))
 def test_a_clean_network_comes_back_as_itself(name):
     sketch = unit_case_sketch(name, width=W)
     network = _network(sketch)
     degree = np.bincount(network.curve_nodes.ravel(), minlength=len(network.node_positions))
     assert network.n_curves == UNIT_CASES[name]["curves"]
     assert int(np.sum(degree >= 3)) == UNIT_CASES[name]["junctions"]
+    assert int(np.sum(degree == 1)) == UNIT_CASES[name]["free_ends"]
     assert _deviation(sketch, network) <= 0.5 * W
 
 

@@ -8,7 +8,7 @@ from s2s_graph.errors import InputError, close_matches
 
 from .importer_rules import describe, json_loads
 from .model import Sketch
-from .read_cassie_history import read_cassie_history
+from .read_cassie_history import NEATENED_WIDTH, read_cassie_history
 from .read_curves import read_curves
 from .read_obj_polylines import read_obj_polylines
 from .read_s2s_json import _FORMAT, read_s2s_json
@@ -28,6 +28,7 @@ def import_sketch(
     skip_invalid_strokes: bool = False,
     width_rule: str = "spacing",
     cassie_curves: str = "raw",
+    neatened_width: float = NEATENED_WIDTH,
 ) -> Sketch:
     """Read *data* with the reader of its format.
 
@@ -55,6 +56,10 @@ def import_sketch(
         For a CASSIE history: the person's ``input_samples`` (``raw``) or CASSIE's own neatened
         Bézier curves (``neatened``, see
         :func:`~nodes.sketch.read_cassie_history.read_cassie_history`); other formats take ``raw`` only.
+    neatened_width : float, default 0.004, metres
+        The width of CASSIE's neatened curves without *default_width* (they are exact curves,
+        with no over-sketch spacing to measure; see
+        :func:`~nodes.sketch.read_cassie_history.read_cassie_history`).
 
     Returns
     -------
@@ -78,7 +83,7 @@ def import_sketch(
               "obj": read_obj_polylines}[chosen]
     options = {"default_width": default_width, "skip_invalid_strokes": skip_invalid_strokes, "width_rule": width_rule}
     if chosen == "cassie":
-        options["curves"] = cassie_curves
+        options.update(curves=cassie_curves, neatened_width=neatened_width)
     elif cassie_curves != "raw":
         raise InputError(f"expected cassie_curves 'raw' for a {chosen} file (only CASSIE histories carry neatened "
                          f"curves), got {cassie_curves!r}", file=name or None)

@@ -32,7 +32,7 @@ import numpy as np
 from s2s_graph.errors import InputError
 
 from .stroke_spacing import stroke_spacing
-from .model import INK_WIDTH_RANGE, STROKE_FIELDS, VERTEX_FIELDS, Sketch
+from .model import EXACT_CURVE_WIDTH_RANGE, INK_WIDTH_RANGE, STROKE_FIELDS, VERTEX_FIELDS, Sketch
 
 #: Largest coordinate magnitude accepted, metres: georeferenced sketches (1e7 m) keep sub-micrometre
 #: resolution, and no distance, bounding box or squared length the stages compute can overflow.
@@ -117,6 +117,16 @@ def resolve_default_width(offsets: np.ndarray, positions: np.ndarray, default_wi
         raise InputError(f"expected default_width in [{low}, {high}] m, got {default_width!r}", file=name or None,
                          field="inkWidth")
     return float(default_width), {"ink_width_default": float(default_width), "ink_width_rule": "default_width parameter"}
+
+
+def exact_curve_width(width: float, *, name: str, parameter: str) -> tuple[float, dict[str, Any]]:
+    """The width of strokes that are exact curves (:data:`~nodes.sketch.model.EXACT_CURVE_WIDTH_RANGE`)
+    and the meta entries that say so; *parameter* names where it came from in the message and the rule."""
+    low, high = EXACT_CURVE_WIDTH_RANGE
+    if isinstance(width, bool) or not isinstance(width, (int, float)) or not low <= width <= high:
+        raise InputError(f"expected {parameter} in [{low}, {high}] m, got {width!r}", file=name or None,
+                         field="inkWidth")
+    return float(width), {"ink_width_default": float(width), "ink_width_rule": f"{parameter} parameter (exact curves)"}
 
 
 def _sketch_id(name: str) -> str:
@@ -237,6 +247,7 @@ def polyline_sketch(
     width_rule: str = "spacing",
     points_field: str = "position",
     with_time: bool = False,
+    exact_width: tuple[float, dict[str, Any]] | None = None,
 ) -> Sketch:
     """A :class:`Sketch` of positions only (plus creation times when *with_time*).
 
@@ -245,7 +256,9 @@ def polyline_sketch(
     :class:`InputError`, or is skipped and listed in ``meta["skipped_strokes"]`` when
     *skip_invalid_strokes*; *points_field* is the source's name of the vertices in messages.
     ``ink_width`` is filled with the default width (*default_width*, or the *width_rule*),
-    recorded in ``meta["ink_width_default"]`` (and how it was chosen in ``meta["ink_width_rule"]``).
+    recorded in ``meta["ink_width_default"]`` (and how it was chosen in ``meta["ink_width_rule"]``);
+    *exact_width*, a width and its meta from :func:`exact_curve_width`, replaces that rule when
+    *default_width* is None.
     """
     problems = []
     for stroke in strokes:
@@ -261,7 +274,10 @@ def polyline_sketch(
     rows = [np.asarray(s.points, dtype=np.float64) for s in kept]
     positions = np.concatenate(rows)
     offsets = np.concatenate([[0], np.cumsum([len(r) for r in rows])]).astype(np.int64)
-    width, width_meta = resolve_default_width(offsets, positions, default_width, name=name, width_rule=width_rule)
+    if exact_width is not None and default_width is None:
+        width, width_meta = exact_width
+    else:
+        width, width_meta = resolve_default_width(offsets, positions, default_width, name=name, width_rule=width_rule)
     check_span(positions, np.array([width]), name=name, sketch_id=_sketch_id(name))
     meta: dict[str, Any] = {"source_format": source_format, "file": name, "units": "m", **width_meta}
     if skip_invalid_strokes:

@@ -23,6 +23,10 @@ SHAPE, SCRIBBLE, NOISE = 1, 0, -1
 LABELS = {SHAPE: "Shape", SCRIBBLE: "Scribble", NOISE: "Noise"}
 #: Range of inkWidth in MR.Sketch (metres).
 INK_WIDTH_RANGE = (0.01, 1.0)
+#: Range of the width of strokes that are exact curves, not ink (CASSIE's neatened curves,
+#: metres): every stage's radii are multiples of the width, and a clean curve needs no brush's
+#: worth of tolerance, so it may be thinner than MR.Sketch's thinnest brush.
+EXACT_CURVE_WIDTH_RANGE = (0.001, 1.0)
 
 #: Per-stroke optional fields: name in the paper / interchange JSON -> attribute.
 STROKE_FIELDS = {

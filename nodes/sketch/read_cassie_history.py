@@ -9,13 +9,15 @@ from scipy.interpolate import BPoly
 
 from s2s_graph.errors import InputError
 
-from .importer_rules import describe, json_loads, polyline_sketch, PolylineStroke
+from .importer_rules import describe, exact_curve_width, json_loads, polyline_sketch, PolylineStroke
 from .model import Sketch
 
 _INT64 = (-(2**63), 2**63 - 1)
 #: What a stroke's polyline is read from: ``raw`` the controller's ``input_samples``, ``neatened``
 #: CASSIE's own Bézier pieces (``ctrl_pts``), sampled.
 CASSIE_CURVES = ("raw", "neatened")
+#: Width of CASSIE's neatened curves, metres (see ``neatened_width``).
+NEATENED_WIDTH = 0.004
 
 
 def read_cassie_history(
@@ -27,6 +29,7 @@ def read_cassie_history(
     width_rule: str = "spacing",
     curves: str = "raw",
     samples_per_piece: int = 12,
+    neatened_width: float = NEATENED_WIDTH,
 ) -> Sketch:
     """Read the strokes of a CASSIE sketch history that were never deleted.
 
@@ -42,7 +45,8 @@ def read_cassie_history(
         File name, used in error messages, ``meta["file"]`` and the sketch id (its stem).
     default_width : float, optional
         Ink width in metres for every stroke. CASSIE records no width; without this, the
-        *width_rule* chooses one from the kept strokes.
+        *width_rule* chooses one from the kept strokes (``curves="raw"``) or the width is
+        *neatened_width* (``curves="neatened"``).
     skip_invalid_strokes : bool
         Drop strokes that fail their checks (fewer than 2 samples, coordinates beyond 1e9 m,
         non-finite or non-numeric values, missing keys) and list them in ``meta["skipped_strokes"]`` as
@@ -59,6 +63,16 @@ def read_cassie_history(
         clean curve network to reconstruct: what comes back should be itself.
     samples_per_piece : int
         Samples per Bézier piece with ``curves="neatened"``, at least 2.
+    neatened_width : float, default 0.004, metres
+        The width of every stroke with ``curves="neatened"`` and no *default_width*, in
+        :data:`~nodes.sketch.model.EXACT_CURVE_WIDTH_RANGE`. The *width_rule*'s spacing
+        measures how far over-sketched strokes stray from each other; CASSIE's neatened curves
+        are each drawn once and meet exactly where CASSIE snapped them, so that spacing
+        measures only the nearness of distinct curves, and the 1 cm floor of MR.Sketch's brush
+        then merges curves a centimetre apart and drops the pieces shorter than a few
+        centimetres as marks. Our choice: 4 mm, measured against 3, 5 and 6 mm and the
+        spacing rule on the CASSIE tuning sketches (node and segment scores against CASSIE's
+        sketch graph).
 
     Returns
     -------
@@ -87,6 +101,7 @@ def read_cassie_history(
     if not isinstance(document, list):
         raise InputError(f"expected a JSON list of CASSIE strokes, got {type(document).__name__}", file=name or None)
     field = "input_samples" if curves == "raw" else "ctrl_pts"
+    exact = exact_curve_width(neatened_width, name=name, parameter="neatened_width") if curves == "neatened" else None
     strokes = [_parse(index, item, field=field, samples_per_piece=samples_per_piece) for index, item in enumerate(document)]
     sketch = polyline_sketch(
         [s for s in strokes if s is not None],
@@ -97,6 +112,7 @@ def read_cassie_history(
         width_rule=width_rule,
         points_field=field,
         with_time=True,
+        exact_width=exact,
     )
     if curves == "raw":  # recorded for neatened curves only: raw sketches keep their bytes
         return sketch

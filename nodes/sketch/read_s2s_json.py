@@ -17,7 +17,7 @@ from s2s_graph.errors import InputError
 
 from ..tolerance import UNIT_NORM, ZERO_LENGTH
 from .importer_rules import OPTIONAL_FIELDS, MAX_COORDINATE, check_kept, check_span, describe, json_loads, triage_strokes, resolve_default_width
-from .model import BRUSHES, CANVAS_TYPES, INK_WIDTH_RANGE, STROKE_FIELDS, VERTEX_FIELDS, GroundTruth, Sketch
+from .model import BRUSHES, CANVAS_TYPES, EXACT_CURVE_WIDTH_RANGE, INK_WIDTH_RANGE, STROKE_FIELDS, VERTEX_FIELDS, GroundTruth, Sketch
 
 _FORMAT = "s2s sketch v1"
 _SCHEMA = "sketch-v1.schema.json"
@@ -122,8 +122,10 @@ def read_s2s_json(
         File name, used in error messages only (``meta`` is the file's own).
     default_width : float, optional
         Ink width in metres when the strokes carry no ``inkWidth``; it takes precedence over
-        ``meta.ink_width_default``. With neither, the *width_rule* chooses one from the
-        strokes. Ignored when strokes have widths.
+        ``meta.ink_width_default`` (in :data:`~nodes.sketch.model.INK_WIDTH_RANGE`, or
+        :data:`~nodes.sketch.model.EXACT_CURVE_WIDTH_RANGE` when ``meta.cassie_curves`` is
+        ``"neatened"``). With neither, the *width_rule* chooses one from the strokes. Ignored
+        when strokes have widths.
     skip_invalid_strokes : bool
         Drop strokes that fail their own checks (fewer than 2 vertices, wrong types,
         non-finite numbers, coordinates beyond 1e9 m, per-vertex arrays of different lengths, a non-unit
@@ -451,7 +453,8 @@ def _build(document: dict[str, Any], kept: list[int], present: dict[str, bool], 
     meta = dict(document.get("meta", {}))
     if not present["inkWidth"]:
         recorded = meta.get("ink_width_default")
-        low, high = INK_WIDTH_RANGE
+        # a width recorded for exact curves (CASSIE's neatened ones, see read_cassie_history) may be thinner
+        low, high = EXACT_CURVE_WIDTH_RANGE if meta.get("cassie_curves") == "neatened" else INK_WIDTH_RANGE
         if default_width is None and recorded is not None:
             if not isinstance(recorded, (int, float)) or isinstance(recorded, bool) or not low <= recorded <= high:
                 raise InputError(f"expected a width in [{low}, {high}] m, got {describe(recorded)}", file=name or None,

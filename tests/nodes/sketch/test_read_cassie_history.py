@@ -5,9 +5,14 @@ import json
 import numpy as np
 import pytest
 
+from nodes.classify.all_shape_types import all_shape_types
+from nodes.network.cluster_shape_strokes import cluster_shape_strokes
+from nodes.network.consolidate_clusters import consolidate_clusters
+from nodes.network.preprocess_shape_strokes import preprocess_shape_strokes
+from nodes.network.recover_topology import recover_topology
 from nodes.sketch.importer_rules import rule_width
 from nodes.sketch.model import STROKE_FIELDS, VERTEX_FIELDS
-from nodes.sketch.read_cassie_history import read_cassie_history
+from nodes.sketch.read_cassie_history import NEATENED_WIDTH, read_cassie_history
 from nodes.sketch.read_s2s_json import read_s2s_json
 from nodes.sketch.write_s2s_json import write_s2s_json
 from s2s_graph.errors import InputError
@@ -167,6 +172,42 @@ def test_invalid_neatened_curves_name_the_stroke_and_ctrl_pts(ctrl_pts, match):
 def test_invalid_curve_options(options, match):
     with pytest.raises(InputError, match=match):
         read_cassie_history(_history(_stroke(0, ctrl_pts=[CUBIC])), name=NAME, **options)
+
+
+def test_neatened_curves_take_the_neatened_width_not_the_spacing_rule():
+    data = _history(_stroke(0, ctrl_pts=[CUBIC]), _stroke(1, ctrl_pts=[[[0, 0.03, 0.0], [3.0, 0.03, 0.0]]]))
+    neat = read_cassie_history(data, name=NAME, curves="neatened")
+    assert neat.ink_width.tolist() == [NEATENED_WIDTH] * 2 and neat.meta["ink_width_default"] == NEATENED_WIDTH
+    assert neat.meta["ink_width_rule"] == "neatened_width parameter (exact curves)"
+    assert read_cassie_history(data, name=NAME, curves="neatened", neatened_width=0.002).ink_width.tolist() == [0.002] * 2
+    given = read_cassie_history(data, name=NAME, curves="neatened", default_width=0.02)
+    assert given.ink_width.tolist() == [0.02] * 2 and given.meta["ink_width_rule"] == "default_width parameter"
+    # the raw strokes keep the spacing rule, at least MR.Sketch's 1 cm
+    assert read_cassie_history(data, name=NAME).ink_width.min() >= 0.01
+
+
+def test_neatened_width_survives_json():
+    data = _history(_stroke(0, ctrl_pts=[CUBIC]), _stroke(1, ctrl_pts=[BENT]))
+    sketch = read_cassie_history(data, name=NAME, curves="neatened")
+    assert_same(read_s2s_json(write_s2s_json(sketch)), sketch)
+
+
+@pytest.mark.parametrize("width", [0.0005, 2.0, float("nan"), True])
+def test_neatened_width_out_of_range(width):
+    with pytest.raises(InputError, match=r"field inkWidth: expected neatened_width in \[0.001, 1.0\] m"):
+        read_cassie_history(_history(_stroke(0, ctrl_pts=[CUBIC])), name=NAME, curves="neatened", neatened_width=width)
+
+
+def test_two_neatened_curves_a_centimetre_apart_stay_two_curves():
+    """With the spacing rule's 1 cm floor the matching radius (1.5 widths) reaches across the
+    12 mm between them and the network stages merge them into one curve."""
+    rails = [_stroke(i, ctrl_pts=[[[0.0, y, 0.0], [0.1, y, 0.0], [0.2, y, 0.0], [0.3, y, 0.0]]])
+             for i, y in enumerate((0.0, 0.012))]
+    sketch = read_cassie_history(_history(*rails), name=NAME, curves="neatened")
+    strokes = preprocess_shape_strokes(sketch, all_shape_types(sketch))
+    network = recover_topology(consolidate_clusters(strokes, cluster_shape_strokes(strokes)))
+    assert network.n_curves == 2
+    assert sorted(np.asarray(network.strokes[c]).tolist() for c in range(2)) == [[0], [1]]
 
 
 def test_neatened_cassie_sample_follows_its_raw_strokes():

@@ -6,6 +6,7 @@ segments and, for the Patch system, the patches it created."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from nodes.cassie.cassie_scores import cassie_scores
 from nodes.cassie.evaluate_cassie import evaluate_cassie
@@ -22,6 +23,27 @@ from .stages import method_nodes
 CASSIE_DEFAULT = Path(__file__).resolve().parents[2] / "shared" / "datasets" / "cassie-sample"
 #: The CASSIE tuning set beside the repository: every structured sketch of participants 01–04.
 CASSIE_TUNING = CASSIE_DEFAULT.parent / "cassie-tuning"
+#: The method's parameters for CASSIE's neatened curves (``import_sketch.cassie_curves=neatened``).
+#: They are exact curves, each stroke once, already joined by CASSIE where the person meant a
+#: junction, so two of our additions for hand-drawn strokes do not apply: a free end stopping a
+#: few widths short of a curve is no junction CASSIE missed (``reach_scale``), and no curve is a
+#: Scribble's zig-zag or a tick the classifier called Shape (``min_isolated_length``,
+#: ``min_spur_length``). Measured on the CASSIE tuning sketches' neatened curves against their
+#: sketch graph; turning snapping and continuations off as well moved no score by more than 0.01.
+NEATENED_PARAMS: dict[str, dict[str, Any]] = {
+    "recover_topology": {"reach_scale": 0.0, "min_isolated_length": 0.0, "min_spur_length": 0.0},
+}
+
+
+def cassie_curve_overrides(overrides: dict[str, dict[str, Any]], curves: str) -> dict[str, dict[str, Any]]:
+    """*overrides* for reading CASSIE histories as *curves* (``raw`` or ``neatened``): ``import_sketch.
+    cassie_curves`` and, for neatened curves, :data:`NEATENED_PARAMS` where *overrides* set none."""
+    merged = {name: dict(params) for name, params in overrides.items()}
+    merged.setdefault("import_sketch", {})["cassie_curves"] = curves
+    if curves == "neatened":
+        for name, params in NEATENED_PARAMS.items():
+            merged[name] = {**params, **merged.get(name, {})}
+    return merged
 
 
 def cassie_items(*, directory: str = str(CASSIE_DEFAULT), classifier: str = "", only: tuple[str, ...] = ()) -> Items:

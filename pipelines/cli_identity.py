@@ -52,10 +52,11 @@ def exact_edges_section(args: argparse.Namespace, *, progress: bool) -> dict[str
 def neatened_cassie_section(args: argparse.Namespace, directory: Path, *, progress: bool) -> dict[str, Any]:
     """The ``cassie`` job on *directory* read as CASSIE's neatened curves: node / segment / patch scores
     and, per sketch, the input samples' coverage by the network."""
+    from .cassie import cassie_curve_overrides
     from .cli_network import cassie_networks, cassie_summary, dataset_classifier, split_cassie_overrides
 
     dataset_overrides, cassie_overrides = split_cassie_overrides(args)
-    cassie_overrides.setdefault("import_sketch", {})["cassie_curves"] = "neatened"
+    cassie_overrides = cassie_curve_overrides(cassie_overrides, "neatened")
     store, classifier = dataset_classifier(args, progress=progress, overrides=dataset_overrides)
     scores, record = cassie_networks(store, classifier, directory=directory, overrides=cassie_overrides,
                                      scheduler=scheduler_from_args(args), progress=progress)

@@ -14,7 +14,7 @@ from s2s_graph.errors import S2SError
 from s2s_graph.executor import run
 from s2s_graph.store import Store
 
-from .cassie import CASSIE_DEFAULT
+from .cassie import CASSIE_DEFAULT, cassie_curve_overrides
 from .cli_import import CASSIE_CURVES, CASSIE_CURVES_HELP
 from .dataset_variants import DEFAULT_NAME, dataset_job, run_variant_targets, stored_artifact, variant_overrides
 from .runtimes import compute_seconds, timed
@@ -159,7 +159,7 @@ def cmd_cassie(args: argparse.Namespace) -> int:
 
     dataset_overrides, cassie_overrides = split_cassie_overrides(args)
     if args.cassie_curves != "raw":
-        cassie_overrides.setdefault("import_sketch", {})["cassie_curves"] = args.cassie_curves
+        cassie_overrides = cassie_curve_overrides(cassie_overrides, args.cassie_curves)
     store, classifier = dataset_classifier(args, overrides=dataset_overrides)
     only = tuple(s for s in args.only.split(",") if s) if args.only else ()
     scores, record = cassie_networks(store, classifier, directory=Path(args.directory), radius=args.radius, only=only,

@@ -243,11 +243,13 @@ def cmd_reconstruct(args: argparse.Namespace) -> int:
     from nodes.sketch.import_sketch import import_sketch
     from s2s_graph.params import resolve
 
+    from .cassie import cassie_curve_overrides
     from .cli_network import dataset_classifier
     from .reconstruct import FILES
 
     dataset, job, _ = _jobs()
     theirs, ours = split_overrides(args, job, dataset)
+    ours = cassie_curve_overrides(ours, args.cassie_curves) if args.cassie_curves != "raw" else ours
     ours.setdefault("import_sketch", {}).update(format=args.format, cassie_curves=args.cassie_curves)
     source = Path(args.sketch)
     out = Path(args.output) if args.output else Path("s2s-out") / (source.stem or "sketch")

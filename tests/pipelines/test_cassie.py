@@ -1,0 +1,49 @@
+from __future__ import annotations
+
+import json
+
+from nodes.classify.all_shape_types import all_shape_types
+from nodes.network.cluster_shape_strokes import cluster_shape_strokes
+from nodes.network.consolidate_clusters import consolidate_clusters
+from nodes.network.curve_network import JUNCTION
+from nodes.network.preprocess_shape_strokes import preprocess_shape_strokes
+from nodes.network.recover_topology import recover_topology
+from nodes.sketch.import_sketch import import_sketch
+from pipelines.cassie import NEATENED_PARAMS, cassie_curve_overrides, cassie_job
+from s2s_graph.params import resolve
+
+
+def test_neatened_curves_set_the_exact_curve_parameters_unless_given():
+    assert cassie_curve_overrides({}, "raw") == {"import_sketch": {"cassie_curves": "raw"}}
+    neat = cassie_curve_overrides({"recover_topology": {"reach_scale": 3.0}, "smooth": {"x": 1}}, "neatened")
+    assert neat["import_sketch"] == {"cassie_curves": "neatened"} and neat["smooth"] == {"x": 1}
+    assert neat["recover_topology"] == {**NEATENED_PARAMS["recover_topology"], "reach_scale": 3.0}  # the user's wins
+
+
+def _line(i: int, start: list[float], end: list[float]) -> dict:
+    return {"id": i, "input_samples": [start, end], "curve_type": "line", "ctrl_pts": [[start, end]],
+            "creation_time": float(i), "deletion_time": None}
+
+
+#: A rail, a post ending 1 cm short of it (CASSIE did not join them) and a 14 mm tick apart from both.
+HISTORY = json.dumps([_line(0, [0.0, 0.0, 0.0], [0.3, 0.0, 0.0]), _line(1, [0.15, 0.01, 0.0], [0.15, 0.2, 0.0]),
+                      _line(2, [0.0, 0.3, 0.0], [0.014, 0.3, 0.0])]).encode()
+
+
+def _network(overrides: dict) -> object:
+    params = resolve(cassie_job(), overrides)
+    sketch = import_sketch(HISTORY, "h.json", **params["import_sketch"])
+    strokes = preprocess_shape_strokes(sketch, all_shape_types(sketch), **params["preprocess_shape_strokes"])
+    clusters = cluster_shape_strokes(strokes, **params["cluster_shape_strokes"])
+    return recover_topology(consolidate_clusters(strokes, clusters, **params["consolidate_clusters"]),
+                            **params["recover_topology"])
+
+
+def test_neatened_curves_keep_their_gaps_and_short_curves():
+    neat = _network(cassie_curve_overrides({}, "neatened"))
+    assert sorted(list(neat.strokes[c]) for c in range(neat.n_curves)) == [[0], [1], [2]]
+    assert JUNCTION not in neat.node_kind.tolist()
+    # the defaults, for hand-drawn strokes: the post reaches the rail (a T-junction) and the tick is a mark
+    drawn = _network({"import_sketch": {"cassie_curves": "neatened"}})
+    assert sorted(list(drawn.strokes[c]) for c in range(drawn.n_curves)) == [[0], [0], [1]]
+    assert drawn.node_kind.tolist().count(JUNCTION) == 1

@@ -26,12 +26,16 @@ CASSIE_TUNING = CASSIE_DEFAULT.parent / "cassie-tuning"
 #: The method's parameters for CASSIE's neatened curves (``import_sketch.cassie_curves=neatened``).
 #: They are exact curves, each stroke once, already joined by CASSIE where the person meant a
 #: junction, so two of our additions for hand-drawn strokes do not apply: a free end stopping a
-#: few widths short of a curve is no junction CASSIE missed (``reach_scale``), and no curve is a
+#: few widths short of a curve is no junction CASSIE missed (``reach_scale``), no curve is a
 #: Scribble's zig-zag or a tick the classifier called Shape (``min_isolated_length``,
-#: ``min_spur_length``). Measured on the CASSIE tuning sketches' neatened curves against their
-#: sketch graph; turning snapping and continuations off as well moved no score by more than 0.01.
+#: ``min_spur_length``), and where one stroke ends and the next continues it is a node of CASSIE's
+#: network, not one edge drawn as two strokes (``continuation_angle`` 0: no merges at junctions of
+#: degree 2, and no continuations, which found none here). Measured on the CASSIE tuning
+#: sketches' neatened curves against their sketch graph; turning snapping off as well moved no
+#: score by more than 0.01.
 NEATENED_PARAMS: dict[str, dict[str, Any]] = {
-    "recover_topology": {"reach_scale": 0.0, "min_isolated_length": 0.0, "min_spur_length": 0.0},
+    "recover_topology": {"reach_scale": 0.0, "min_isolated_length": 0.0, "min_spur_length": 0.0,
+                         "continuation_angle": 0.0},
 }
 
 

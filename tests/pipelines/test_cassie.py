@@ -2,6 +2,8 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
+
 from nodes.classify.all_shape_types import all_shape_types
 from nodes.network.cluster_shape_strokes import cluster_shape_strokes
 from nodes.network.consolidate_clusters import consolidate_clusters
@@ -30,9 +32,9 @@ HISTORY = json.dumps([_line(0, [0.0, 0.0, 0.0], [0.3, 0.0, 0.0]), _line(1, [0.15
                       _line(2, [0.0, 0.3, 0.0], [0.014, 0.3, 0.0])]).encode()
 
 
-def _network(overrides: dict) -> object:
+def _network(overrides: dict, history: bytes = HISTORY) -> object:
     params = resolve(cassie_job(), overrides)
-    sketch = import_sketch(HISTORY, "h.json", **params["import_sketch"])
+    sketch = import_sketch(history, "h.json", **params["import_sketch"])
     strokes = preprocess_shape_strokes(sketch, all_shape_types(sketch), **params["preprocess_shape_strokes"])
     clusters = cluster_shape_strokes(strokes, **params["cluster_shape_strokes"])
     return recover_topology(consolidate_clusters(strokes, clusters, **params["consolidate_clusters"]),
@@ -47,3 +49,16 @@ def test_neatened_curves_keep_their_gaps_and_short_curves():
     drawn = _network({"import_sketch": {"cassie_curves": "neatened"}})
     assert sorted(list(drawn.strokes[c]) for c in range(drawn.n_curves)) == [[0], [0], [1]]
     assert drawn.node_kind.tolist().count(JUNCTION) == 1
+
+
+def test_neatened_curves_keep_the_node_where_one_stroke_continues_another():
+    # a turn of 25°: too much for the clustering's continuation (20°), within the merge's 30°
+    turn = np.radians(25.0)
+    history = json.dumps([_line(0, [0.0, 0.0, 0.0], [0.15, 0.0, 0.0]),
+                          _line(1, [0.15, 0.0, 0.0], [0.15 + 0.15 * np.cos(turn), 0.15 * np.sin(turn), 0.0])]).encode()
+    neat = _network(cassie_curve_overrides({}, "neatened"), history)
+    assert sorted(list(neat.strokes[c]) for c in range(neat.n_curves)) == [[0], [1]]
+    assert neat.node_kind.tolist().count(JUNCTION) == 1
+    # the defaults, for hand-drawn strokes: one edge drawn as two strokes is one curve
+    drawn = _network({"import_sketch": {"cassie_curves": "neatened"}}, history)
+    assert [sorted(drawn.strokes[c]) for c in range(drawn.n_curves)] == [[0, 1]]

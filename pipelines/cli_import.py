@@ -16,8 +16,8 @@ FORMATS = ("auto", "s2s", "cassie", "curves", "obj")
 #: imports no scipy.
 CASSIE_CURVES = ("raw", "neatened")
 CASSIE_CURVES_HELP = ("a CASSIE history's strokes: the person's input_samples (raw, default) or CASSIE's own "
-                      "neatened Bézier curves (neatened: a clean curve network, 4 mm wide, reconstructed with "
-                      "pipelines.cassie.NEATENED_PARAMS)")
+                      "neatened Bézier curves (neatened: a clean curve network, 4 mm wide; the reconstructing "
+                      "commands then use pipelines.cassie.NEATENED_PARAMS)")
 SUFFIX = ".s2s.json"
 
 

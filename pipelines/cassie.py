@@ -24,15 +24,19 @@ CASSIE_DEFAULT = Path(__file__).resolve().parents[2] / "shared" / "datasets" / "
 #: The CASSIE tuning set beside the repository: every structured sketch of participants 01–04.
 CASSIE_TUNING = CASSIE_DEFAULT.parent / "cassie-tuning"
 #: The method's parameters for CASSIE's neatened curves (``import_sketch.cassie_curves=neatened``).
-#: They are exact curves, each stroke once, already joined by CASSIE where the person meant a
-#: junction, so two of our additions for hand-drawn strokes do not apply: a free end stopping a
-#: few widths short of a curve is no junction CASSIE missed (``reach_scale``), no curve is a
-#: Scribble's zig-zag or a tick the classifier called Shape (``min_isolated_length``,
-#: ``min_spur_length``), and where one stroke ends and the next continues it is a node of CASSIE's
-#: network, not one edge drawn as two strokes (``continuation_angle`` 0: no merges at junctions of
-#: degree 2, and no continuations of facing free ends either). Measured on the CASSIE tuning
-#: sketches' neatened curves against their sketch graph (turning snapping off as well changed little).
+#: They are the curves of CASSIE's own network, already structured: each is its own cluster
+#: (``eps`` 1e-6: only strokes matching each other completely are one), where the method would
+#: group strokes drawn over or on from each other into one edge. They are exact, each stroke once,
+#: and CASSIE joined them where the person meant a junction, so some of our additions for
+#: hand-drawn strokes do not apply either: a free end stopping a few widths short of a curve is no
+#: junction CASSIE missed (``reach_scale``), no curve is a Scribble's zig-zag or a tick the
+#: classifier called Shape (``min_isolated_length``, ``min_spur_length``), and where one stroke
+#: ends and the next continues it is a node of CASSIE's network, not one edge drawn as two strokes
+#: (``continuation_angle`` 0: no merges at junctions of degree 2, and no continuations of facing
+#: free ends either). Measured on the CASSIE tuning sketches' neatened curves against their sketch
+#: graph (turning snapping off as well changed little).
 NEATENED_PARAMS: dict[str, dict[str, Any]] = {
+    "cluster_shape_strokes": {"eps": 1e-6},
     "recover_topology": {"reach_scale": 0.0, "min_isolated_length": 0.0, "min_spur_length": 0.0,
                          "continuation_angle": 0.0},
 }

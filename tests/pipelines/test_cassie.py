@@ -62,3 +62,15 @@ def test_neatened_curves_keep_the_node_where_one_stroke_continues_another():
     # the defaults, for hand-drawn strokes: one edge drawn as two strokes is one curve
     drawn = _network({"import_sketch": {"cassie_curves": "neatened"}}, history)
     assert [sorted(drawn.strokes[c]) for c in range(drawn.n_curves)] == [[0, 1]]
+
+
+def test_neatened_curves_are_each_their_own_cluster():
+    # a stroke drawn 3 mm beside a rail for half its length, then leaving it: the clustering makes the
+    # shared half one edge of both strokes
+    fork = {**_line(1, [0.0, 0.003, 0.0], [0.3, 0.1, 0.0]),
+            "ctrl_pts": [[[0.0, 0.003, 0.0], [0.15, 0.003, 0.0]], [[0.15, 0.003, 0.0], [0.3, 0.1, 0.0]]]}
+    history = json.dumps([_line(0, [0.0, 0.0, 0.0], [0.3, 0.0, 0.0]), fork]).encode()
+    neat = _network(cassie_curve_overrides({}, "neatened"), history)
+    assert sorted(list(neat.strokes[c]) for c in range(neat.n_curves)) == [[0], [0], [1], [1]]
+    grouped = _network(cassie_curve_overrides({"cluster_shape_strokes": {"eps": None}}, "neatened"), history)
+    assert [0, 1] in [sorted(grouped.strokes[c]) for c in range(grouped.n_curves)]

@@ -25,6 +25,23 @@ def _hashes(record, node="simulate_sketch"):
     return {e["item"]: e["outputs"]["sketch"] for e in record["executions"] if e["node"] == node}
 
 
+def _canvas_plane_distances(sk):
+    """Per stroke: its id and each vertex's distance to the plane of the triangle of its canvas
+    nearest to it (open3d finds the triangle: a sphere canvas has thousands)."""
+    import open3d as o3d
+
+    for i in range(sk.n_strokes):
+        v, f = canvas_mesh(CANVAS_TYPES[sk.canvas_type[i]], sk.canvas_transform[i])
+        scene = o3d.t.geometry.RaycastingScene()
+        scene.add_triangles(v.astype(np.float32), f.astype(np.uint32))
+        p = sk.stroke(i)
+        nearest = scene.compute_closest_points(p.astype(np.float32))["primitive_ids"].numpy().astype(np.int64)
+        tri = v[f[nearest]]
+        n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        n /= np.linalg.norm(n, axis=1, keepdims=True)
+        yield i, np.abs(np.einsum("pj,pj->p", n, p - tri[:, 0]))
+
+
 @pytest.mark.slow
 def test_the_papers_table_is_reproduced_from_the_artifacts(built):
     store, record = built
@@ -61,13 +78,7 @@ def test_every_sketch_is_well_formed(built):
         assert (inside > 0).all(), item  # increasing within a stroke
         assert (starts[1:] > ends[:-1]).all(), item  # and following stroke order
         scale = float(np.linalg.norm(np.ptp(sk.positions, axis=0)))
-        for i in range(sk.n_strokes):
-            v, f = canvas_mesh(CANVAS_TYPES[sk.canvas_type[i]], sk.canvas_transform[i])
-            tri = v[f]
-            n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-            n /= np.linalg.norm(n, axis=1, keepdims=True)
-            p = sk.stroke(i)
-            d = np.abs(np.einsum("tj,ptj->pt", n, p[:, None, :] - tri[None, :, 0])).min(axis=1)
+        for i, d in _canvas_plane_distances(sk):
             assert d.max() <= 1e-6 * scale, (item, i)  # every vertex on (a triangle plane of) its canvas
         # ground truth: faces are closed cycles of GT edges; labels map to GT
         for f in range(gt.n_faces):

@@ -15,9 +15,9 @@ def test_tile_counts_sum_to_the_strokes_and_stay_within_a_tile(strokes, expected
 
 
 def test_tiled_sketch_puts_its_tiles_side_by_side():
-    document, complexity = synth_document("box", 2 * TILE_STROKES + 10, seed=2)
+    document, complexity = synth_document("box", TILE_STROKES + 10, seed=2)  # two tiles, the fewest strokes
     strokes = document["strokes"]
-    assert len(strokes) == 2 * TILE_STROKES + 10 and len(complexity) == 3
+    assert len(strokes) == TILE_STROKES + 10 and len(complexity) == 2
     assert [s["id"] for s in strokes] == list(range(len(strokes)))
     assert "groundTruth" not in document
     # the tiles do not overlap: their xy bounding boxes are disjoint

@@ -9,7 +9,7 @@ from nodes.identity.unit_cases import UNIT_CASES
 from pipelines.dataset_variants import stored_artifact
 from pipelines.identity import unit_job
 from s2s_graph.cli import main
-from s2s_graph.executor import run
+from s2s_graph.executor import Scheduler, run
 from s2s_graph.store import Store
 
 from .conftest import CASSIE, SIX
@@ -44,12 +44,12 @@ def test_identity_suite_reproduces_exact_edges_and_reads_neatened_cassie(evaluat
 
 def test_the_unit_job_checks_every_hand_made_case_and_caches_them(tmp_path):
     store = Store(str(tmp_path / "store"))
-    record = run(unit_job(), store, {}, progress=False)
+    record = run(unit_job(), store, {}, scheduler=Scheduler("sync"), progress=False)
     table = stored_artifact(store, record, "*", "unit_cases")
     assert [c["case"] for c in table["cases"]] == list(UNIT_CASES)
     for case in table["cases"]:
         assert case["passed"], case
     closed = {c["case"]: c["found"]["closed"] for c in table["cases"]}
     assert closed["circle"] == closed["rounded_rectangle"] == 1 and closed["spiral"] == 0
-    again = run(unit_job(), store, {"items": {"cases": ["circle"]}}, progress=False)
+    again = run(unit_job(), store, {"items": {"cases": ["circle"]}}, scheduler=Scheduler("sync"), progress=False)
     assert again["summary"]["computed"] == 1 and again["summary"]["by_node"]["unit_case_table"]["computed"] == 1

@@ -34,7 +34,7 @@ import tempfile
 import time
 from typing import Any
 
-from s2s_graph.cli import scheduler_from_args
+from s2s_graph.cli_options import scheduler_from_args
 from s2s_graph.errors import S2SError
 from s2s_graph.executor import Scheduler, run
 from s2s_graph.records import output_hash
@@ -78,7 +78,7 @@ def dataset_inputs(args: argparse.Namespace, tmp: str) -> tuple[Store, dict[str,
     ``--store`` when it exists (its classifier, trained there on first use), else a store in
     *tmp* with :data:`SMALL_GRIDS`; ``--set`` / ``--params`` apply on top.
     """
-    from s2s_graph.cli import storage_options
+    from s2s_graph.cli_options import storage_options
     from s2s_graph.params import overrides_from
 
     missing = _is_missing(args.store)

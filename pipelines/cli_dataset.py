@@ -10,7 +10,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-from s2s_graph.cli import scheduler_from_args, store_from_args
+from s2s_graph.cli_options import scheduler_from_args, store_from_args
 from s2s_graph.errors import S2SError
 from s2s_graph.executor import run
 from s2s_graph.store import Store

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from s2s_graph.cli import scheduler_from_args
+from s2s_graph.cli_options import scheduler_from_args
 from s2s_graph.errors import S2SError
 from s2s_graph.store import Store
 

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from s2s_graph.cli import scheduler_from_args
+from s2s_graph.cli_options import scheduler_from_args
 from s2s_graph.errors import InputError, ParameterError, S2SError, close_matches
 from s2s_graph.executor import run
 from s2s_graph.pipeline import Job

@@ -15,7 +15,7 @@ import argparse
 import sys
 from typing import Any
 
-from s2s_graph.cli import scheduler_from_args, store_from_args
+from s2s_graph.cli_options import scheduler_from_args, store_from_args
 from s2s_graph.errors import S2SError
 from s2s_graph.executor import run
 from s2s_graph.records import output_hash, record_failure_lines

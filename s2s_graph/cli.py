@@ -3,70 +3,22 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 from collections.abc import Sequence
 from typing import Any
 
 from .claims import LEASE_S
+from .cli_options import add_common_options, scheduler_from_args, store_from_args
 from .errors import S2SError
-from .executor import Scheduler, run
+from .executor import run
 from .gc import TMP_GRACE_S
 from .params import declared, overrides_from, resolve
 from .records import record_failure_lines
-from .store import VERIFY_MODES, Store
-
-DEFAULT_STORE = ".s2s"
-
 
 def _job(name: str | None):  # imported late: the engine does not depend on the pipelines at import
     from pipelines.registry import get_job
 
     return get_job(name)
-
-
-def _common(p: argparse.ArgumentParser, *, pipeline: bool = True) -> None:
-    if pipeline:
-        p.add_argument("pipeline", nargs="?", help="pipeline name (see `s2s pipelines`); default: the whole job")
-    p.add_argument("--store", default=os.environ.get("S2S_STORE", DEFAULT_STORE),
-                   help="artifact store: a directory or any fsspec URL (memory://, s3://bucket/prefix)")
-    p.add_argument("--storage-option", action="append", default=[], metavar="KEY=VALUE",
-                   help="fsspec storage option (repeatable), e.g. endpoint_url=http://127.0.0.1:5000; a value "
-                        "that parses as JSON (true, false, numbers, {...}) is passed as such, else as a string")
-    p.add_argument("--verify", choices=VERIFY_MODES, default="full", help="how cache hits are validated")
-    p.add_argument("--set", dest="sets", action="append", default=[], metavar="NODE.PARAM=VALUE",
-                   help="override a parameter (repeatable)")
-    p.add_argument("--params", metavar="FILE.toml", help="parameter overrides as [node] tables")
-    p.add_argument("--scheduler", choices=("sync", "threads", "processes"), help="local Dask scheduler")
-    p.add_argument("--workers", type=int, help="worker count for threads/processes (default: all cores)")
-    p.add_argument("--cluster", metavar="local:N", help="start a dask.distributed LocalCluster of N workers")
-    p.add_argument("--address", metavar="tcp://HOST:PORT", help="use an existing dask.distributed scheduler")
-    p.add_argument("--json", action="store_true", help="print a JSON summary on standard output")
-    p.add_argument("--quiet", action="store_true", help="plain log lines instead of a progress bar")
-
-
-def storage_options(args: argparse.Namespace) -> dict[str, Any]:
-    """``--storage-option K=V`` as fsspec keyword arguments: ``anon=false`` is False, not the string."""
-    options: dict[str, Any] = {}
-    for text in args.storage_option:
-        key, sep, value = text.partition("=")
-        if not sep or not key:
-            raise S2SError(f"expected --storage-option KEY=VALUE, got {text!r}")
-        try:
-            options[key] = json.loads(value)
-        except ValueError:
-            options[key] = value
-    return options
-
-
-def store_from_args(args: argparse.Namespace) -> Store:
-    """The artifact store of ``--store``, ``--storage-option`` and ``--verify``."""
-    return Store(args.store, storage_options(args), verify=args.verify)
-
-
-def scheduler_from_args(args: argparse.Namespace) -> Scheduler:
-    """The scheduler of ``--scheduler``, ``--cluster``, ``--address`` and ``--workers``."""
-    return Scheduler.from_options(args.scheduler, args.cluster, args.address, args.workers)
 
 
 def _print_summary(summary: dict[str, Any], run_id: str, stream: Any = sys.stderr) -> None:
@@ -246,7 +198,7 @@ def build_parser() -> argparse.ArgumentParser:
         ("sweep", cmd_sweep, "run once per value of swept parameters (--set N.P=v1,v2)"),
     ):
         p = sub.add_parser(name, help=helptext)
-        _common(p, pipeline=name != "demo")
+        add_common_options(p, pipeline=name != "demo")
         if name == "run":
             p.add_argument("--lease-s", type=float, default=LEASE_S,
                            help="claim lease against concurrent runs on one store (0: no claims)")
@@ -259,18 +211,18 @@ def build_parser() -> argparse.ArgumentParser:
             p.add_argument("--plot", metavar="FILE.png", help="plot the metrics against the swept values")
         p.set_defaults(func=func, pipeline=None)
     p = sub.add_parser("gc", help="remove artifacts unreachable from the last K runs")
-    _common(p, pipeline=False)
+    add_common_options(p, pipeline=False)
     p.add_argument("--keep-runs", type=int, default=5)
     p.add_argument("--dry-run", action="store_true")
     p.set_defaults(func=cmd_gc)
     p = sub.add_parser("verify", help="re-hash every artifact and key record; --repair removes bad ones")
-    _common(p, pipeline=False)
+    add_common_options(p, pipeline=False)
     p.add_argument("--repair", action="store_true", help="remove corrupt and orphaned items (recomputed next run)")
     p.add_argument("--grace-s", type=float, default=TMP_GRACE_S,
                    help="temporary writes and claims younger than this are in flight, never removed")
     p.set_defaults(func=cmd_verify)
     p = sub.add_parser("runs", help="list past runs")
-    _common(p, pipeline=False)
+    add_common_options(p, pipeline=False)
     p.set_defaults(func=cmd_runs)
     p = sub.add_parser("nodes", help="list nodes with inputs, outputs and parameters")
     p.add_argument("pipeline", nargs="?")
@@ -280,10 +232,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_pipelines)
     from pipelines.commands import register  # the domain commands (import, dataset, …)
 
-    register(sub, BENCHES, _common)
+    register(sub, BENCHES, add_common_options)
     p = sub.add_parser("bench", help="benchmarks that print measured figures")
     p.add_argument("what", choices=sorted(BENCHES))
-    _common(p, pipeline=False)
+    add_common_options(p, pipeline=False)
     for add_arguments in {getattr(b, "add_arguments", None) for b in BENCHES.values()} - {None}:
         add_arguments(p)  # a domain benchmark's own options (e.g. `s2s bench scaling --sizes`)
     p.set_defaults(func=cmd_bench)

@@ -178,7 +178,8 @@ def test_changed_parameter_recomputes_only_its_descendants_on_s3(s3, cold):
     ("profile=default", {"profile": "default"}),
 ])
 def test_storage_options_reach_s3fs_typed(text, expected):
-    from s2s_graph.cli import storage_options, build_parser
+    from s2s_graph.cli import build_parser
+    from s2s_graph.cli_options import storage_options
 
     args = build_parser().parse_args(["run", "--storage-option", text])
     assert storage_options(args) == expected

@@ -37,7 +37,7 @@ from typing import Any
 from s2s_graph.cli_options import scheduler_from_args
 from s2s_graph.errors import S2SError
 from s2s_graph.executor import Scheduler, run
-from s2s_graph.records import output_hash
+from s2s_graph.records import RunRecord
 from s2s_graph.store import Store
 
 from .dataset_variants import DEFAULT_NAME, dataset_job, read_variant, variant_overrides
@@ -72,7 +72,7 @@ def _is_missing(url: str) -> bool:
     return "://" not in url and not os.path.isdir(os.path.join(url, "objects"))
 
 
-def dataset_inputs(args: argparse.Namespace, tmp: str) -> tuple[Store, dict[str, Any]]:
+def dataset_inputs(args: argparse.Namespace, tmp: str) -> tuple[Store, RunRecord]:
     """The store with the default dataset's sketches and trained classifier, and that (cached) run's record.
 
     ``--store`` when it exists (its classifier, trained there on first use), else a store in
@@ -88,9 +88,9 @@ def dataset_inputs(args: argparse.Namespace, tmp: str) -> tuple[Store, dict[str,
     for layer in (SMALL_GRIDS if missing else {}, overrides_from(args.sets, args.params)):
         for name, params in layer.items():
             overrides.setdefault(name, {}).update(params)
-    record = run(dataset_job(), store, overrides, scheduler=scheduler_from_args(args), progress=False,
-                 targets=("classifier", "counts"))
-    if output_hash(record, "*", "classifier") is None:
+    record = RunRecord.of(run(dataset_job(), store, overrides, scheduler=scheduler_from_args(args), progress=False,
+                              targets=("classifier", "counts")))
+    if record.output("*", "classifier") is None:
         raise S2SError(f"the dataset's classifier could not be trained in {store.url}")
     return store, record
 
@@ -116,8 +116,8 @@ def _child(command: list[str]) -> dict[str, Any]:
     return json.loads(done.stdout)
 
 
-def _failures(record: dict[str, Any]) -> list[str]:
-    return [f"{e['item']}/{e['node']}: {e['error']}" for e in record["executions"] if e["status"] == "failed"]
+def _failures(record: RunRecord) -> list[str]:
+    return [f"{e.item}/{e.node}: {e.error}" for e in record.failures()]
 
 
 # --------------------------------------------------------------------------- scaling
@@ -138,11 +138,11 @@ def _reconstruct_one(sketch: str, store_url: str, classifier: str, scheduler: di
     job = reconstruct_job()  # imported before the clock starts, like any running CLI
     store = Store(store_url)
     t = time.perf_counter()
-    record = run(job, store, {"items": {"files": [sketch], "classifier": classifier}},
-                 scheduler=Scheduler(**scheduler), progress=False)
+    record = RunRecord.of(run(job, store, {"items": {"files": [sketch], "classifier": classifier}},
+                              scheduler=Scheduler(**scheduler), progress=False))
     seconds = time.perf_counter() - t
     per_node = compute_seconds(store, record)
-    (item,) = record["items"]
+    (item,) = record.items
     return {"seconds": round(seconds, 2), "peak_mib": _peak_mib(),
             "per_stage": {node: round(s, 3) for (i, node), s in per_node.items() if i == item},
             "paper_stages": stage_seconds(per_node, item), "failed": _failures(record)}
@@ -161,7 +161,7 @@ def bench_scaling(args: argparse.Namespace) -> dict[str, Any]:
     rows = []
     with tempfile.TemporaryDirectory(prefix="s2s-bench-scaling-") as tmp:
         source, record = dataset_inputs(args, tmp)
-        classifier = output_hash(record, "*", "classifier")
+        classifier = record.output("*", "classifier")
         for n in sizes:
             sketch = os.path.join(tmp, f"synth_{args.archetype}_{n}_{args.layout}.json")
             made = _child(["synth", args.archetype, str(n), str(args.seed), sketch, args.layout])
@@ -185,10 +185,9 @@ def bench_scaling(args: argparse.Namespace) -> dict[str, Any]:
 
 
 # --------------------------------------------------------------------------- the dataset's sketches
-def _dataset_sketches(args: argparse.Namespace, record: dict[str, Any], wanted: list[str] | None = None) -> dict[str, str]:
-    sketches = {e["item"]: e["outputs"]["sketch"] for e in record["executions"]
-                if e["node"] == "simulate_sketch" and e["outputs"]}
-    ids = [i for i in record["items"] if i in sketches and (wanted is None or i in wanted)]
+def _dataset_sketches(args: argparse.Namespace, record: RunRecord, wanted: list[str] | None = None) -> dict[str, str]:
+    sketches = record.outputs("sketch")
+    ids = [i for i in record.items if i in sketches and (wanted is None or i in wanted)]
     if args.sketches is not None:
         if args.sketches < 1:
             raise S2SError(f"expected --sketches >= 1, got {args.sketches}")
@@ -196,27 +195,26 @@ def _dataset_sketches(args: argparse.Namespace, record: dict[str, Any], wanted: 
     return {i: sketches[i] for i in ids}
 
 
-def _reconstruct_cold(source: Store, record: dict[str, Any], sketches: dict[str, str], path: str,
-                      scheduler: Scheduler, targets: tuple[str, ...] = ()) -> tuple[Store, dict[str, Any], float]:
+def _reconstruct_cold(source: Store, record: RunRecord, sketches: dict[str, str], path: str,
+                      scheduler: Scheduler, targets: tuple[str, ...] = ()) -> tuple[Store, RunRecord, float]:
     """``reconstruct-dataset`` over *sketches* into a fresh store at *path*: the store, its record, seconds."""
     from .reconstruct import reconstruct_dataset_job
 
-    classifier = output_hash(record, "*", "classifier")
+    classifier = record.output("*", "classifier")
     store = Store(path)
     copy_artifacts(source, store, [classifier, *sketches.values()])
     job = reconstruct_dataset_job()
     t = time.perf_counter()
     recon = run(job, store, {"items": {"sketches": sketches, "classifier": classifier}}, scheduler=scheduler,
                 progress=False, targets=targets)
-    return store, recon, time.perf_counter() - t
+    return store, RunRecord.of(recon), time.perf_counter() - t
 
 
-def outputs_digest(record: dict[str, Any]) -> str:
+def outputs_digest(record: RunRecord) -> str:
     """One content hash over every (item, node, output, content hash) a run made."""
     from s2s_graph.hashing import hash_value
 
-    return hash_value(sorted([e["item"], e["node"], name, h] for e in record["executions"]
-                             for name, h in e["outputs"].items()))
+    return hash_value(sorted([e.item, e.node, name, h] for e in record.executions for name, h in e.outputs.items()))
 
 
 def bench_dataset_parallel(args: argparse.Namespace) -> dict[str, Any]:
@@ -231,12 +229,12 @@ def bench_dataset_parallel(args: argparse.Namespace) -> dict[str, Any]:
         for n in (1, workers):
             _, recon, seconds = _reconstruct_cold(source, record, sketches, os.path.join(tmp, f"store-{n}"),
                                                   Scheduler("distributed", local_workers=n))
-            runs[n] = {"seconds": round(seconds, 2), "executions": len(recon["executions"]),
-                       "computed": recon["summary"]["computed"], "failed": _failures(recon),
+            runs[n] = {"seconds": round(seconds, 2), "executions": len(recon.executions),
+                       "computed": recon.summary["computed"], "failed": _failures(recon),
                        "outputs_digest": outputs_digest(recon)}
     one, many = runs[1], runs[workers]
     return {"sketches": len(sketches), "job": "reconstruct-dataset (stages + exports + thumbnail)",
-            "cores": os.cpu_count(), "classifier": {"store": source.url, "hash": output_hash(record, "*", "classifier")},
+            "cores": os.cpu_count(), "classifier": {"store": source.url, "hash": record.output("*", "classifier")},
             "workers_1_s": one["seconds"], f"workers_{workers}_s": many["seconds"],
             "speedup": round(one["seconds"] / many["seconds"], 2) if many["seconds"] > 0 else None,
             "same_results": one["outputs_digest"] == many["outputs_digest"], "runs": {str(k): v for k, v in runs.items()},
@@ -259,7 +257,7 @@ def bench_paper_runtimes(args: argparse.Namespace) -> dict[str, Any]:
         seconds = compute_seconds(store, recon, {n for nodes in PAPER_STAGES.values() for n in nodes})
         rows = {}
         for item in sketches:
-            counts = source.load(output_hash(record, item, "counts"))
+            counts = source.load(record.output(item, "counts"))
             rows[item] = {"scale": counts["scale"], "strokes": counts["strokes"],
                           "seconds": stage_seconds(seconds, item)}
     table = paper_runtime_table(rows)

@@ -9,8 +9,8 @@ from pathlib import Path
 from typing import Any
 
 from s2s_graph.cli_options import scheduler_from_args, store_from_args
-from s2s_graph.errors import S2SError
 from s2s_graph.executor import run
+from s2s_graph.records import RunRecord
 from s2s_graph.store import Store
 
 from .dataset_variants import DEFAULT_NAME, read_variant, stored_artifact, variant_overrides
@@ -40,18 +40,12 @@ def calibrate(args: argparse.Namespace, *, progress: bool = True) -> tuple[Store
         overrides.setdefault(name, {}).update(params)
     bar = False if args.quiet else None
     record = run(dataset, store, overrides, scheduler=scheduler_from_args(args), progress=progress, bar=bar, targets=("sketch",))
-    sketches = {e["item"]: e["outputs"]["sketch"] for e in record["executions"]
-                if e["node"] == "simulate_sketch" and e["outputs"]}
-    failed = [e for e in record["executions"] if e["status"] == "failed"]
-    if failed:
-        raise S2SError(f"dataset {args.dataset}: {len(failed)} sketches failed, first {failed[0]['item']}: "
-                       f"{failed[0]['error']}")
+    typed = RunRecord.of(record)
+    sketches = typed.outputs("sketch")
+    typed.raise_for_failures(f"dataset {args.dataset}")
     ours["items"] = {"sketches": sketches, "directory": str(args.real)}
     calibration = run(job, store, ours, scheduler=scheduler_from_args(args), progress=progress, bar=bar)
-    failed = [e for e in calibration["executions"] if e["status"] == "failed"]
-    if failed:
-        raise S2SError(f"calibrate: {len(failed)} executions failed, first {failed[0]['item']}/{failed[0]['node']}: "
-                       f"{failed[0]['error']}")
+    RunRecord.of(calibration).raise_for_failures("calibrate")
     return store, calibration, stored_artifact(store, calibration, "*", "calibration"), sketches
 
 

@@ -14,6 +14,7 @@ from typing import Any
 from s2s_graph.cli_options import scheduler_from_args
 from s2s_graph.errors import InputError
 from s2s_graph.executor import run
+from s2s_graph.records import RunRecord
 from s2s_graph.store import Store
 
 from .dataset_variants import (
@@ -147,9 +148,9 @@ def bench_classifier(args: argparse.Namespace) -> dict[str, Any]:
         t = time.perf_counter()
         warm = run(dataset_job(), store, overrides, scheduler=scheduler, progress=False)
         warm_s = time.perf_counter() - t
-        seconds = {e["node"]: e["seconds"] for e in record["executions"] if e["item"] == "*"}
-        sketches = {e["item"]: store.load(e["outputs"]["sketch"]) for e in record["executions"]
-                    if e["node"] == "simulate_sketch"}
+        typed = RunRecord.of(record)
+        seconds = {e.node: e.seconds for e in typed.of_item("*")}
+        sketches = {item: store.load(h) for item, h in typed.outputs("sketch").items()}
         classifier = stored_artifact(store, record, "*", "classifier")
         scores = stored_artifact(store, record, "*", "classification_scores")
         failed = record["summary"]["failed"]

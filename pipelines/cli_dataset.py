@@ -13,6 +13,7 @@ from typing import Any
 from s2s_graph.cli_options import scheduler_from_args, store_from_args
 from s2s_graph.errors import S2SError
 from s2s_graph.executor import run
+from s2s_graph.records import RunRecord
 from s2s_graph.store import Store
 
 from .dataset_variants import (
@@ -48,9 +49,8 @@ def cmd_build(args: argparse.Namespace) -> int:
     variant = {"name": args.name, "seed": args.seed, "noise_scale": args.noise_scale, "noise": args.noise}
     store, record = _run_variant(args, variant)
     summary = record["summary"]
-    for e in record["executions"]:
-        if e["status"] == "failed":
-            print(f"FAILED item={e['item']} node={e['node']}: {e['error']}", file=sys.stderr)
+    for e in RunRecord.of(record).failures():
+        print(f"FAILED item={e.item} node={e.node}: {e.error}", file=sys.stderr)
     store.write_bytes(store.path("datasets", f"{args.name}.json"), json.dumps({**variant, "run_id": record["run_id"]}).encode())
     print(f"s2s: dataset {args.name}: {summary['nodes']} executions: computed {summary['computed']}, "
           f"cached {summary['cached']}, failed {summary['failed']} in {summary['wall_s']:.1f} s", file=sys.stderr)
@@ -169,7 +169,7 @@ def bench_dataset(args: argparse.Namespace) -> dict[str, Any]:
                      progress=False, targets=("dataset_stats",))
         cold = time.perf_counter() - t
         table = stored_artifact(store, record, "*", "dataset_stats")
-        seconds = [e["seconds"] for e in record["executions"] if e["node"] == "simulate_sketch"]
+        seconds = [e.seconds for e in RunRecord.of(record).of_node("simulate_sketch")]
     return {
         "sketches": len(seconds),
         "strokes": table["sum"]["strokes"],

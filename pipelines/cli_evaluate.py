@@ -15,6 +15,7 @@ import numpy as np
 
 from s2s_graph.cli_options import scheduler_from_args
 from s2s_graph.errors import S2SError
+from s2s_graph.records import RunRecord
 from s2s_graph.store import Store
 
 from .cassie import CASSIE_DEFAULT, CASSIE_TUNING
@@ -74,10 +75,11 @@ def build_report(store: Store, record: dict[str, Any], cassie: dict[str, Any] | 
 
     evaluation = stored_artifact(store, record, "*", "evaluation")
     stage_nodes = {n for nodes in PAPER_STAGES.values() for n in nodes}
-    seconds = compute_seconds(store, record, stage_nodes)
+    typed = RunRecord.of(record)
+    seconds = compute_seconds(store, typed, stage_nodes)
     rows = [{**r, "seconds": stage_seconds(seconds, r["id"])} for r in evaluation["sketches"]]
     runtime_table = paper_runtime_table({r["id"]: r for r in rows})
-    all_seconds = compute_seconds(store, record)
+    all_seconds = compute_seconds(store, typed)
     means = evaluation["means"]
     summary: dict[str, Any] = {
         **scores_summary(evaluation),
@@ -157,7 +159,7 @@ def evaluate(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, bytes]
 
     dataset_overrides, cassie_overrides = split_cassie_overrides(args)  # the method's --set for the CASSIE sketches too
     store, record = run_variant_targets(args, REPORT_TARGETS, progress=not args.json, overrides=dataset_overrides)
-    classifier = next(e["outputs"]["classifier"] for e in record["executions"] if "classifier" in e["outputs"])
+    classifier = RunRecord.of(record).outputs("classifier")["*"]
     cassie = cassie_record = tuning = None
     if (Path(args.cassie) / "sketch_history").is_dir():
         cassie, cassie_record = cassie_networks(store, classifier, directory=Path(args.cassie),

@@ -14,9 +14,9 @@ from pathlib import Path
 from typing import Any
 
 from s2s_graph.cli_options import scheduler_from_args, store_from_args
-from s2s_graph.errors import S2SError
 from s2s_graph.executor import run
 from s2s_graph.params import overrides_from
+from s2s_graph.records import RunRecord
 
 from .dataset_variants import dataset_job, run_variant_targets, stored_artifact
 
@@ -33,10 +33,7 @@ def unit_cases_section(args: argparse.Namespace, *, progress: bool) -> dict[str,
     ours = {n: p for n, p in overrides_from(args.sets, args.params).items() if n in job.pipeline.nodes}
     store = store_from_args(args)
     record = run(job, store, ours, scheduler=scheduler_from_args(args), progress=progress)
-    failed = [e for e in record["executions"] if e["status"] == "failed"]
-    if failed:
-        raise S2SError(f"identity-unit: {len(failed)} executions failed, first {failed[0]['item']}/"
-                       f"{failed[0]['node']}: {failed[0]['error']}")
+    RunRecord.of(record).raise_for_failures("identity-unit")
     return {"run_id": record["run_id"], **stored_artifact(store, record, "*", "unit_cases")}
 
 
@@ -49,15 +46,11 @@ def exact_edges_section(args: argparse.Namespace, *, progress: bool) -> dict[str
     dataset_nodes = dataset_job().pipeline.nodes
     store, record = run_variant_targets(args, ("sketch",), progress=progress,
                                         overrides={n: p for n, p in user.items() if n in dataset_nodes or n == "items"})
-    sketches = {e["item"]: e["outputs"]["sketch"] for e in record["executions"]
-                if e["node"] == "simulate_sketch" and e["outputs"]}
+    sketches = RunRecord.of(record).outputs("sketch")
     ours = {n: p for n, p in user.items() if n in job.pipeline.nodes}
     identity = run(job, store, {**ours, "items": {"sketches": sketches}}, scheduler=scheduler_from_args(args),
                    progress=progress)
-    failed = [e for e in identity["executions"] if e["status"] == "failed"]
-    if failed:
-        raise S2SError(f"identity: {len(failed)} executions failed, first {failed[0]['item']}/{failed[0]['node']}: "
-                       f"{failed[0]['error']}")
+    RunRecord.of(identity).raise_for_failures("identity")
     scores = stored_artifact(store, identity, "*", "identity_scores")
     rows = [{"id": r["id"], **{k: r[k] for k in EXACT_KEYS}} for r in scores["sketches"]]
     mean = {k: scores[k] for k in ("cluster_ari", "junction_f1", "edge_f1", "curve_deviation")}

@@ -10,8 +10,8 @@ from pathlib import Path
 from typing import Any
 
 from s2s_graph.cli_options import scheduler_from_args
-from s2s_graph.errors import S2SError
 from s2s_graph.executor import run
+from s2s_graph.records import RunRecord
 from s2s_graph.store import Store
 
 from .cassie import CASSIE_DEFAULT, cassie_curve_overrides
@@ -36,9 +36,9 @@ def bench_network(args: argparse.Namespace) -> dict[str, Any]:
         overrides = {**variant_overrides({"seed": 0, "noise_scale": 1.0}),
                      "train_classifier": {"rf_n_estimators": (100,), "rf_min_samples_leaf": (1,)}}
         record = run(dataset_job(), store, overrides, scheduler=scheduler, progress=False, targets=("network_scores",))
-        per_stage = {s: sum(e["seconds"] or 0.0 for e in record["executions"] if e["node"] == s) for s in STAGES}
-        slowest = {s: max(((e["seconds"] or 0.0, e["item"]) for e in record["executions"] if e["node"] == s))
-                   for s in STAGES}
+        typed = RunRecord.of(record)
+        per_stage = {s: sum(e.seconds for e in typed.of_node(s)) for s in STAGES}
+        slowest = {s: max((e.seconds, e.item) for e in typed.of_node(s)) for s in STAGES}
         sketch = stored_artifact(store, record, "P09_04", "sketch")
         types = stored_artifact(store, record, "P09_04", "stroke_types")
         scores = stored_artifact(store, record, "*", "network_scores")
@@ -102,10 +102,7 @@ def cassie_networks(store: Store, classifier: str, *, directory: Path = CASSIE_D
                          ("items", {"directory": str(directory), "classifier": classifier, "only": tuple(only)})):
         merged.setdefault(name, {}).update(params)
     record = run(cassie_job(), store, merged, scheduler=scheduler, progress=progress)
-    failed = [e for e in record["executions"] if e["status"] == "failed"]
-    if failed:
-        raise S2SError(f"CASSIE: {len(failed)} executions failed, first {failed[0]['item']}/{failed[0]['node']}: "
-                       f"{failed[0]['error']}")
+    RunRecord.of(record).raise_for_failures("CASSIE")
     return stored_artifact(store, record, "*", "cassie_scores"), record
 
 
@@ -132,7 +129,7 @@ def dataset_classifier(args: argparse.Namespace, *, progress: bool = False,
     *overrides* (parsed) replace ``args.sets`` / ``args.params`` for the dataset job.
     """
     store, record = run_variant_targets(args, ("classifier",), progress=progress, overrides=overrides)
-    return store, next(e["outputs"]["classifier"] for e in record["executions"] if "classifier" in e["outputs"])
+    return store, RunRecord.of(record).outputs("classifier")["*"]
 
 
 #: The per-sketch keys of ``s2s network cassie --json`` (besides ``seconds``).
@@ -165,7 +162,7 @@ def cmd_cassie(args: argparse.Namespace) -> int:
     scores, record = cassie_networks(store, classifier, directory=Path(args.directory), radius=args.radius, only=only,
                                      overrides=cassie_overrides, scheduler=scheduler_from_args(args))
     per_item: dict[str, float] = {}
-    for (item, _), s in compute_seconds(store, record).items():
+    for (item, _), s in compute_seconds(store, RunRecord.of(record)).items():
         per_item[item] = per_item.get(item, 0.0) + s
     summary = cassie_summary(scores, per_item)
     if args.json:

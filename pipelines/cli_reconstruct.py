@@ -21,6 +21,7 @@ from s2s_graph.cli_options import scheduler_from_args
 from s2s_graph.errors import InputError, ParameterError, S2SError, close_matches
 from s2s_graph.executor import run
 from s2s_graph.pipeline import Job
+from s2s_graph.records import RunRecord
 from s2s_graph.store import Store
 
 from .cli_import import CASSIE_CURVES, CASSIE_CURVES_HELP, FORMATS
@@ -79,26 +80,8 @@ def split_overrides(args: argparse.Namespace, job: Job, dataset: Job) -> tuple[O
     return theirs, ours
 
 
-_INDEX: dict[str, dict[tuple[str, str], str]] = {}
-
-
-def _hash(record: Mapping[str, Any], item: str, name: str) -> str | None:
-    """Content hash of artifact or source *name* of *item* in *record* (None when it was not made)."""
-    index = _INDEX.get(record["run_id"])
-    if index is None:
-        index = {}
-        for e in record["executions"]:
-            for n, h in e["inputs"].items():
-                if isinstance(h, str):
-                    index.setdefault((e["item"], n), h)
-        for e in record["executions"]:
-            index.update({(e["item"], n): h for n, h in e["outputs"].items()})
-        _INDEX[record["run_id"]] = index
-    return index.get((item, name))
-
-
-def _load(store: Store, record: Mapping[str, Any], item: str, name: str) -> Any:
-    h = _hash(record, item, name)
+def _load(store: Store, record: RunRecord, item: str, name: str) -> Any:
+    h = record.artifact(item, name)
     return store.load(h) if h else None
 
 
@@ -110,14 +93,13 @@ def _encode(value: Any) -> bytes:
     return (json.dumps(value, indent=2, sort_keys=True) + "\n").encode("utf-8")
 
 
-def _executions_digest(record: Mapping[str, Any], item: str) -> str:
+def _executions_digest(record: RunRecord, item: str) -> str:
     from s2s_graph.hashing import hash_value
 
-    return hash_value(sorted([e["node"], e["key"] or "", e["status"], e["warnings"]]
-                             for e in record["executions"] if e["item"] == item))
+    return hash_value(sorted([e.node, e.key or "", e.status, list(e.warnings)] for e in record.of_item(item)))
 
 
-def write_sketch(store: Store, record: Mapping[str, Any], item: str, out: Path, files: Mapping[str, str],
+def write_sketch(store: Store, record: RunRecord, item: str, out: Path, files: Mapping[str, str],
                  seconds: Callable[[], Mapping[tuple[str, str], float]], extra: Mapping[str, Any]) -> dict[str, Any]:
     """Write the *files* (file name -> output name) *item* produced and ``report.json``; return the report.
 
@@ -133,7 +115,7 @@ def write_sketch(store: Store, record: Mapping[str, Any], item: str, out: Path, 
     previous = old.get("artifacts", {}) if isinstance(old, dict) else {}
     written, artifacts = [], {}
     for filename, output in files.items():
-        h, path = _hash(record, item, output), out / filename
+        h, path = record.artifact(item, output), out / filename
         if h is None:
             path.unlink(missing_ok=True)
             continue
@@ -150,7 +132,7 @@ def write_sketch(store: Store, record: Mapping[str, Any], item: str, out: Path, 
     else:
         summary = sketch_summary(store, record, item, seconds())
     status = "failed" if summary["failed"] or summary["skipped"] else "unusable" if unusable(summary) else "ok"
-    report = {**extra, "run_id": record["run_id"], "store": store.url, "status": status, **summary,
+    report = {**extra, "run_id": record.run_id, "store": store.url, "status": status, **summary,
               "files": [*written, "report.json"], "artifacts": artifacts, "executions_digest": digest}
     (out / "report.json").write_bytes(_encode(report))
     return report
@@ -168,14 +150,14 @@ def unusable(summary: Mapping[str, Any]) -> bool:
     return not summary["failed"] and not summary["skipped"] and summary["counts"].get("curves") == 0
 
 
-def sketch_summary(store: Store, record: Mapping[str, Any], item: str,
+def sketch_summary(store: Store, record: RunRecord, item: str,
                    seconds: Mapping[tuple[str, str], float]) -> dict[str, Any]:
     """Counts, model, per-stage seconds, warnings and failures of one item of a reconstruct run."""
     from nodes.network.curve_network import JUNCTION
 
     from .reconstruct import STAGES
 
-    executions = [e for e in record["executions"] if e["item"] == item]
+    executions = record.of_item(item)
     sketch = _load(store, record, item, "sketch")
     types = _load(store, record, item, "stroke_types")
     network = _load(store, record, item, "curve_network")
@@ -194,7 +176,7 @@ def sketch_summary(store: Store, record: Mapping[str, Any], item: str,
         counts |= {"shape": shape, "scribble": len(types.predicted) - shape, "fallback": int(types.fallback.sum())}
         model = {"model": types.model, "features": list(types.features),
                  "fallback_features": list(types.fallback_features), "fallback_reason": types.reason or None,
-                 "classifier": _hash(record, item, "classifier")}
+                 "classifier": record.artifact(item, "classifier")}
         if types.reason:
             warnings.append(f"classifier fallback: {types.reason}")
     if network is not None:
@@ -216,22 +198,22 @@ def sketch_summary(store: Store, record: Mapping[str, Any], item: str,
             warnings.append("no surface patches formed: the curves close no face")
         if patches.dropped:
             warnings.append(f"{len(patches.dropped)} face(s) left without a patch (listed under dropped)")
-    warnings += [f"{e['node']}: {w}" for e in executions for w in e["warnings"]]
+    warnings += [f"{e.node}: {w}" for e in executions for w in e.warnings]
     stage_s = {n: round(seconds[item, n], 3) for n in STAGES if (item, n) in seconds}
     return {
         "counts": counts,
         "model": model,
         "face_method": faces.method if faces is not None else None,
         "seconds": {"stages": stage_s, "paper_stages": stage_seconds(seconds, item, PAPER_STAGES),
-                    "exports": {e["node"]: round(seconds[item, e["node"]], 3) for e in executions
-                                if e["node"] not in STAGES and (item, e["node"]) in seconds},
+                    "exports": {e.node: round(seconds[item, e.node], 3) for e in executions
+                                if e.node not in STAGES and (item, e.node) in seconds},
                     "total": round(sum(stage_s.values()), 3)},
         "warnings": warnings,
         "dropped": {"curves": list(network.dropped) if network is not None else [],
                     "faces": list(patches.dropped) if patches is not None else []},
-        "succeeded": [e["node"] for e in executions if e["status"] in ("computed", "cached", "cutoff")],
-        "failed": [{"node": e["node"], "error": e["error"]} for e in executions if e["status"] == "failed"],
-        "skipped": [e["node"] for e in executions if e["status"] == "skipped"],
+        "succeeded": [e.node for e in executions if e.status in ("computed", "cached", "cutoff")],
+        "failed": [{"node": e.node, "error": e.error} for e in executions if e.status == "failed"],
+        "skipped": [e.node for e in executions if e.status == "skipped"],
     }
 
 
@@ -268,12 +250,12 @@ def cmd_reconstruct(args: argparse.Namespace) -> int:
     started = time.perf_counter()
     store, classifier = dataset_classifier(args, progress=not args.json, overrides=theirs)
     overrides = {**ours, "items": {"files": [str(source)], "classifier": classifier}}
-    record = run(job, store, overrides, scheduler=scheduler_from_args(args), progress=not args.json,
-                 bar=False if args.quiet else None)
-    (item,) = record["items"]
-    imported = next(e for e in record["executions"] if e["node"] == "import_sketch")
-    if imported["status"] not in ("computed", "cached", "cutoff"):
-        print(f"s2s: error: {imported['error'].partition(': ')[2] or imported['error']}", file=sys.stderr)
+    record = RunRecord.of(run(job, store, overrides, scheduler=scheduler_from_args(args), progress=not args.json,
+                              bar=False if args.quiet else None))
+    (item,) = record.items
+    (imported,) = record.of_node("import_sketch")
+    if imported.status not in ("computed", "cached", "cutoff"):
+        print(f"s2s: error: {imported.error.partition(': ')[2] or imported.error}", file=sys.stderr)
         return 2
     report = write_sketch(store, record, item, out, FILES, lambda: compute_seconds(store, record),
                           {"sketch": str(source), "format": args.format, "dataset": args.dataset})
@@ -320,30 +302,30 @@ def reconstruct_sketches(args: argparse.Namespace, dataset_targets: tuple[str, .
     wanted = list(only)
     if wanted and set(dataset_targets) >= set(TABLE_TARGETS):
         dataset_targets = table_targets(dataset_targets, wanted)
-    store, record = run_variant_targets(args, dataset_targets or (), progress=not args.json, overrides=theirs,
-                                        strict=strict, echo=True)
-    sketches = {e["item"]: e["outputs"]["sketch"] for e in record["executions"]
-                if e["node"] == "simulate_sketch" and e["outputs"]}
-    classifier = _hash(record, "*", "classifier")
+    store, dataset_record = run_variant_targets(args, dataset_targets or (), progress=not args.json,
+                                                overrides=theirs, strict=strict, echo=True)
+    record = RunRecord.of(dataset_record)
+    sketches = record.outputs("sketch")
+    classifier = record.artifact("*", "classifier")
     if classifier is None:
         raise S2SError("the dataset's classifier could not be trained (see the failures above)")
-    unknown = [i for i in wanted if i not in record["items"]]
+    unknown = [i for i in wanted if i not in record.items]
     if unknown:
         raise S2SError(f"expected sketch ids of dataset {args.dataset}, got unknown {unknown}"
-                       f"{close_matches(unknown[0], record['items'])}")
-    chosen = {i: sketches[i] for i in record["items"] if i in sketches and (not wanted or i in wanted)}
+                       f"{close_matches(unknown[0], record.items)}")
+    chosen = {i: sketches[i] for i in record.items if i in sketches and (not wanted or i in wanted)}
     overrides = {**ours, "items": {"sketches": chosen, "classifier": classifier}}
     recon = run(job, store, overrides, scheduler=scheduler_from_args(args), progress=not args.json,
                 bar=False if args.quiet else None, targets=targets)
-    return store, record, recon
+    return store, record, RunRecord.of(recon)
 
 
 def cmd_view(args: argparse.Namespace) -> int:
     store, _, recon = reconstruct_sketches(args, ("classifier",), only=[args.id], targets=("viewer_html",))
-    page = _hash(recon, args.id, "viewer_html")
+    page = recon.artifact(args.id, "viewer_html")
     if page is None:
-        failed = next(e for e in recon["executions"] if e["status"] == "failed")
-        raise S2SError(f"{args.id}: stage {failed['node']} failed: {failed['error']}")
+        failed = recon.failures()[0]
+        raise S2SError(f"{args.id}: stage {failed.node} failed: {failed.error}")
     out = Path(args.output or f"{args.id}.html")
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_bytes(_encode(store.load(page)))
@@ -400,7 +382,7 @@ def index_html(rows: list[dict[str, Any]], means: Mapping[str, Any] | None, *, t
             f"<table><tr><th></th>{head}<th>notes</th></tr>\n" + "\n".join(body) + "\n</table></body></html>\n")
 
 
-def write_dataset_outputs(store: Store, record: dict, recon: dict, out: Path, *, full: bool,
+def write_dataset_outputs(store: Store, record: RunRecord, recon: RunRecord, out: Path, *, full: bool,
                           title: str) -> list[dict[str, Any]]:
     """Every reconstructed sketch's files under ``out/<id>/`` (all of them, or the viewer only), with
     its ``report.json`` and thumbnail, and ``out/index.html``; returns the table rows (counts, the
@@ -412,11 +394,11 @@ def write_dataset_outputs(store: Store, record: dict, recon: dict, out: Path, *,
     files = {**(FILES if full else {"view.html": "viewer_html"}), "thumb.png": "thumbnail"}
     seconds = functools.cache(lambda: compute_seconds(store, recon))
     rows = []
-    for item in recon["items"]:
+    for item in recon.items:
         counts = _load(store, record, item, "counts") or {}
         metrics = sketch_metrics(store, record, item)
         report = write_sketch(store, recon, item, out / item, files, seconds,
-                              {"sketch": item, "dataset_run_id": record["run_id"], "metrics": metrics})
+                              {"sketch": item, "dataset_run_id": record.run_id, "metrics": metrics})
         rows.append({"id": item, "mode": counts.get("mode"), "archetype": counts.get("archetype"),
                      **report["counts"], **metrics, "seconds": report["seconds"]["total"],
                      "warnings": report["warnings"], "failed": report["failed"]})
@@ -429,23 +411,23 @@ def _finite(value: Any) -> float | None:
     return None if value is None or not np.isfinite(value) else float(value)
 
 
-def sketch_metrics(store: Store, record: Mapping[str, Any], item: str) -> dict[str, float | None]:
+def sketch_metrics(store: Store, record: RunRecord, item: str) -> dict[str, float | None]:
     """The table's GT metrics of one dataset sketch (None where a score is undefined or was not made)."""
     loaded = {name: _load(store, record, item, name) or {} for name in {m[0] for m in METRICS.values()}}
     return {column: _finite(loaded[source].get(key)) for column, (source, key, _) in METRICS.items()}
 
 
-def table_means(store: Store, record: Mapping[str, Any], rows: list[dict[str, Any]]) -> tuple[str, dict | None]:
+def table_means(store: Store, record: RunRecord, rows: list[dict[str, Any]]) -> tuple[str, dict | None]:
     """The table's last row: its label and the dataset means, or with only some sketches
     reconstructed (no dataset-wide scores in *record*), the means of *rows*."""
     means = dataset_means(store, record)
-    if means is not None or len(rows) == len(record["items"]):
+    if means is not None or len(rows) == len(record.items):
         return "dataset mean", means
     mean = {k: [r[k] for r in rows if r.get(k) is not None] for k in METRICS}
     return f"mean of {len(rows)}", {k: float(np.mean(v)) if v else None for k, v in mean.items()}
 
 
-def dataset_means(store: Store, record: Mapping[str, Any]) -> dict[str, float | None] | None:
+def dataset_means(store: Store, record: RunRecord) -> dict[str, float | None] | None:
     """The dataset means of the table's GT metrics (None when the scores were not made)."""
     loaded = {name: _load(store, record, "*", name) for name in {m[2] for m in METRICS.values()}}
     if any(v is None for v in loaded.values()):
@@ -495,10 +477,10 @@ def cmd_demo(args: argparse.Namespace) -> int:
         print(json.dumps(rows, indent=2))
     else:
         print_table(rows, table_means(store, record, rows)[1])
-    failed = record["summary"]["failed"] + recon["summary"]["failed"]
-    print(f"s2s: dataset run {record['run_id']} ({record['summary']['computed']} computed, "
-          f"{record['summary']['cached']} cached), reconstruction run {recon['run_id']} "
-          f"({recon['summary']['computed']} computed, {recon['summary']['cached']} cached), {failed} failed, "
+    failed = record.summary["failed"] + recon.summary["failed"]
+    print(f"s2s: dataset run {record.run_id} ({record.summary['computed']} computed, "
+          f"{record.summary['cached']} cached), reconstruction run {recon.run_id} "
+          f"({recon.summary['computed']} computed, {recon.summary['cached']} cached), {failed} failed, "
           f"{time.perf_counter() - started:.1f} s", file=sys.stderr)
     print(f"s2s: open {(out / 'index.html').resolve()} (one viewer per sketch: {out}/<id>/view.html)",
           file=sys.stderr)

@@ -6,6 +6,8 @@ import json
 from collections.abc import Callable
 from typing import Any
 
+from s2s_graph.records import RunRecord
+
 from .dataset_variants import DEFAULT_NAME, run_variant_targets, stored_artifact
 from .runtimes import timed
 
@@ -33,7 +35,7 @@ def bench_surface(args: argparse.Namespace) -> dict[str, Any]:
     """Stage (iv) timed in-process on P09_04 and on every sketch, inputs from the store (built if missing)."""
     args.dataset, args.sets, args.params = DEFAULT_NAME, [], None
     store, record = run_variant_targets(args, ("curve_network", "stroke_types"), progress=False)
-    ids = sorted({e["item"] for e in record["executions"] if e["node"] == "recover_topology"})
+    ids = sorted({e.item for e in RunRecord.of(record).of_node("recover_topology")})
     _stage_iv(*(stored_artifact(store, record, ids[0], n) for n in ("sketch", "stroke_types", "shape_strokes", "curve_network")))
     per_sketch = {}
     for item in ids:  # the first call above paid the imports (open3d ~0.8 s)

@@ -18,7 +18,7 @@ from typing import Any
 from s2s_graph.cli_options import scheduler_from_args, store_from_args
 from s2s_graph.errors import S2SError
 from s2s_graph.executor import run
-from s2s_graph.records import output_hash, record_failure_lines
+from s2s_graph.records import RunRecord
 from s2s_graph.store import Store
 
 DEFAULT_NAME = "mrsketch47"
@@ -64,11 +64,12 @@ def stored_artifact(store: Store, record: dict, item: str, name: str) -> Any:
     S2SError
         The run did not make it (with the failed execution's error when there is one).
     """
-    content_hash = output_hash(record, item, name)
+    typed = RunRecord.of(record)
+    content_hash = typed.output(item, name)
     if content_hash is not None:
         return store.load(content_hash)
-    failed = [e for e in record["executions"] if e["item"] == item and e["status"] == "failed"]
-    raise S2SError(f"no '{name}' for {item}: {failed[0]['error'] if failed else 'unknown sketch id'}")
+    failed = typed.failures(item)
+    raise S2SError(f"no '{name}' for {item}: {failed[0].error if failed else 'unknown sketch id'}")
 
 
 def run_variant_targets(args: argparse.Namespace, targets: tuple[str, ...], *, progress: bool,
@@ -93,10 +94,10 @@ def run_variant_targets(args: argparse.Namespace, targets: tuple[str, ...], *, p
         merged.setdefault(node_name, {}).update(params)
     record = run(dataset_job(), store, merged, scheduler=scheduler_from_args(args), progress=progress,
                  bar=False if args.quiet else None, targets=targets)
-    failed = [e for e in record["executions"] if e["status"] == "failed"]
-    if failed and strict:
-        raise S2SError(f"{len(failed)} executions failed, first {failed[0]['item']}/{failed[0]['node']}: {failed[0]['error']}")
+    typed = RunRecord.of(record)
+    if strict:
+        typed.raise_for_failures()
     if echo:
-        for line in record_failure_lines(record):
+        for line in typed.failure_lines():
             print(line, file=sys.stderr)
     return store, record

@@ -9,6 +9,7 @@ import time
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
+from s2s_graph.records import RunRecord
 from s2s_graph.store import Store
 
 #: The paper's runtime table's four stages (Table "RUNTIMES") as our nodes: (i) stroke type
@@ -24,19 +25,19 @@ PAPER_STAGES: dict[str, tuple[str, ...]] = {
 }
 
 
-def compute_seconds(store: Store, record: Mapping[str, Any],
+def compute_seconds(store: Store, record: RunRecord,
                     nodes: Iterable[str] | None = None) -> dict[tuple[str, str], float]:
     """``{(item, node): seconds}`` of the successful executions (of *nodes*, default all), as computed."""
     wanted = set(nodes) if nodes is not None else None
     seconds: dict[tuple[str, str], float] = {}
-    for e in record["executions"]:
-        if wanted is not None and e["node"] not in wanted:
+    for e in record.executions:
+        if wanted is not None and e.node not in wanted:
             continue
-        if e["status"] == "computed":
-            seconds[e["item"], e["node"]] = float(e["seconds"])
-        elif e["status"] in ("cached", "cutoff") and e.get("key"):
-            key = store.get_key(e["key"]) or {}
-            seconds[e["item"], e["node"]] = float(key.get("seconds") or 0.0)
+        if e.status == "computed":
+            seconds[e.item, e.node] = e.seconds
+        elif e.status in ("cached", "cutoff") and e.key:
+            key = store.get_key(e.key) or {}
+            seconds[e.item, e.node] = float(key.get("seconds") or 0.0)
     return seconds
 
 

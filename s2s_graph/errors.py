@@ -21,6 +21,10 @@ class ParameterError(S2SError):
     """A parameter override names an unknown node/parameter or has a value of the wrong type."""
 
 
+class RunFailedError(S2SError):
+    """A run finished with failed executions (the message names the first)."""
+
+
 class StoreError(S2SError):
     """The artifact store cannot be opened, read or written."""
 

@@ -5,8 +5,12 @@ import datetime as _dt
 import uuid
 from collections import Counter
 from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from functools import cached_property
+from types import MappingProxyType
 from typing import Any
 
+from .errors import RunFailedError
 from .graph import Ref, Spec
 
 STATUSES = ("computed", "cached", "cutoff", "failed", "skipped")
@@ -61,16 +65,109 @@ def failure_lines(refs: Iterable[Ref]) -> list[str]:
     return lines
 
 
+@dataclass(frozen=True)
+class Execution:
+    """One execution of a run record: a node on an item (``"*"`` for a dataset-level node)."""
+
+    item: str
+    node: str
+    status: str
+    seconds: float
+    outputs: Mapping[str, str]
+    inputs: Mapping[str, Any] = field(default_factory=lambda: MappingProxyType({}))
+    key: str | None = None
+    error: str | None = None
+    warnings: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    """A typed, read-only view of a run record (the JSON ``run`` returns and the store keeps).
+
+    Examples
+    --------
+    >>> r = RunRecord.of({"run_id": "r1", "items": ["a"], "summary": {"failed": 1}, "executions": [
+    ...     {"item": "a", "node": "load", "status": "computed", "seconds": 0.5, "outputs": {"x": "h1"}},
+    ...     {"item": "a", "node": "fit", "status": "failed", "seconds": 0.1, "outputs": {}, "error": "boom"}]})
+    >>> r.output("a", "x"), r.output("a", "y"), [e.node for e in r.failures()]
+    ('h1', None, ['fit'])
+    >>> r.artifact("a", "x")
+    'h1'
+
+    """
+
+    run_id: str
+    items: tuple[str, ...]
+    summary: Mapping[str, Any]
+    executions: tuple[Execution, ...]
+
+    @classmethod
+    def of(cls, record: Mapping[str, Any]) -> RunRecord:
+        executions = tuple(Execution(item=e["item"], node=e["node"], status=e["status"],
+                                     seconds=float(e.get("seconds") or 0.0),
+                                     outputs=MappingProxyType(dict(e.get("outputs") or {})),
+                                     inputs=MappingProxyType(dict(e.get("inputs") or {})), key=e.get("key"),
+                                     error=e.get("error"), warnings=tuple(e.get("warnings") or ()))
+                           for e in record["executions"])
+        return cls(run_id=str(record.get("run_id", "")), items=tuple(record.get("items", ())),
+                   summary=MappingProxyType(dict(record.get("summary", {}))), executions=executions)
+
+    def output(self, item: str, name: str) -> str | None:
+        """Content hash of output *name* of *item* (None when the run did not make it)."""
+        return next((e.outputs[name] for e in self.executions if e.item == item and name in e.outputs), None)
+
+    def artifact(self, item: str, name: str) -> str | None:
+        """Content hash of output or source input *name* of *item* (None when the run has none)."""
+        return self._artifacts.get((item, name))
+
+    @cached_property
+    def _artifacts(self) -> dict[tuple[str, str], str]:
+        index: dict[tuple[str, str], str] = {}
+        for e in self.executions:  # sources (inputs) first, so an output of the same name wins
+            for n, h in e.inputs.items():
+                if isinstance(h, str):
+                    index.setdefault((e.item, n), h)
+        for e in self.executions:
+            index.update({(e.item, n): h for n, h in e.outputs.items()})
+        return index
+
+    def outputs(self, name: str) -> dict[str, str]:
+        """Item -> content hash of output *name*, for every item the run made it for."""
+        return {e.item: e.outputs[name] for e in self.executions if name in e.outputs}
+
+    def of_node(self, node: str) -> tuple[Execution, ...]:
+        return tuple(e for e in self.executions if e.node == node)
+
+    def of_item(self, item: str) -> tuple[Execution, ...]:
+        return tuple(e for e in self.executions if e.item == item)
+
+    def failures(self, item: str | None = None) -> tuple[Execution, ...]:
+        """The failed executions (of *item* only, when given)."""
+        return tuple(e for e in self.executions if e.status == "failed" and (item is None or e.item == item))
+
+    def raise_for_failures(self, what: str = "") -> None:
+        """Raise :class:`~s2s_graph.errors.RunFailedError` naming the first failure, if any failed;
+        *what* (e.g. the job's name) starts the message."""
+        failed = self.failures()
+        if failed:
+            first = failed[0]
+            raise RunFailedError(f"{what + ': ' if what else ''}{len(failed)} executions failed, first "
+                                 f"{first.item}/{first.node}: {first.error}")
+
+    def failure_lines(self) -> list[str]:
+        """:func:`failure_lines` of the record's executions."""
+        return failure_lines(Ref(exec_id=f"{e.item}/{e.node}", item=e.item, node=e.node, status=e.status,
+                                 error=e.error, warnings=e.warnings) for e in self.executions)
+
+
 def record_failure_lines(record: Mapping[str, Any]) -> list[str]:
     """:func:`failure_lines` of a run record's execution entries (as ``run`` returns them)."""
-    return failure_lines(Ref(exec_id=f"{e['item']}/{e['node']}", item=e["item"], node=e["node"], status=e["status"], error=e.get("error"),
-                             warnings=tuple(e.get("warnings", ()))) for e in record["executions"])
+    return RunRecord.of(record).failure_lines()
 
 
 def output_hash(record: Mapping[str, Any], item: str, name: str) -> str | None:
     """Content hash of output *name* of *item* in run *record* (None when the run did not make it)."""
-    return next((e["outputs"][name] for e in record["executions"] if e["item"] == item and name in e["outputs"]),
-                None)
+    return RunRecord.of(record).output(item, name)
 
 
 def previous_executions(records: Iterable[Mapping[str, Any]]) -> dict[tuple[str, str], dict[str, Any]]:

@@ -14,6 +14,7 @@ from .errors import ParameterError, close_matches
 from .executor import Scheduler, run
 from .params import parse_set
 from .pipeline import Job
+from .records import RunRecord
 from .store import Store
 
 
@@ -53,13 +54,13 @@ def metrics_of(store: Store, record: Mapping[str, Any], artifact: str | tuple[st
     """
     names = (artifact,) if isinstance(artifact, str) else tuple(artifact or ())
     found: dict[str, dict[str, Any]] = {}
+    typed = RunRecord.of(record)
     for name in names:
-        for entry in record["executions"]:
-            if name in entry.get("outputs", {}):
-                value = store.load(entry["outputs"][name])
-                if isinstance(value, Mapping):
-                    found[name] = {k: v for k, v in value.items() if isinstance(v, (int, float, str, bool))}
-                break
+        content_hash = next(iter(typed.outputs(name).values()), None)
+        if content_hash is not None:
+            value = store.load(content_hash)
+            if isinstance(value, Mapping):
+                found[name] = {k: v for k, v in value.items() if isinstance(v, (int, float, str, bool))}
     counts: dict[str, int] = {}
     for table in found.values():
         for k in table:

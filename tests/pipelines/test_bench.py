@@ -11,6 +11,7 @@ from pipelines.cli_bench import outputs_digest
 from pipelines.dataset import dataset_job
 from s2s_graph.cli import main
 from s2s_graph.executor import Scheduler, run
+from s2s_graph.records import RunRecord
 from s2s_graph.store import Store
 
 from .conftest import SMALL_GRIDS
@@ -72,5 +73,9 @@ def test_paper_runtimes_rows(store, capsys):
 
 
 def test_outputs_digest_ignores_the_order_of_executions():
-    a = {"executions": [{"item": "x", "node": "n", "outputs": {"o": "h1"}}, {"item": "y", "node": "n", "outputs": {}}]}
-    assert outputs_digest(a) == outputs_digest({"executions": a["executions"][::-1]})
+    a = {"executions": [{"item": "x", "node": "n", "status": "computed", "outputs": {"o": "h1"}},
+                        {"item": "y", "node": "n", "status": "cached", "outputs": {}}]}
+    digest = outputs_digest(RunRecord.of(a))
+    assert digest == outputs_digest(RunRecord.of({"executions": a["executions"][::-1]}))
+    a["executions"][0]["outputs"]["o"] = "h2"
+    assert outputs_digest(RunRecord.of(a)) != digest

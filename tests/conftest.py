@@ -71,8 +71,13 @@ SHARED_BUILDS = ("built", "evaluated")
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Mark the tests of each shared build as one xdist group and run the groups first: each is
+    the longest chain of the session, so a worker starts on it while the other takes the rest."""
+    grouped = set()
     for item in items:
         for name in SHARED_BUILDS:
             if name in getattr(item, "fixturenames", ()):
                 item.add_marker(pytest.mark.xdist_group(name))
+                grouped.add(item.nodeid)
                 break
+    items.sort(key=lambda item: item.nodeid not in grouped)  # stable: each group keeps its order

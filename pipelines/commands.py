@@ -33,6 +33,9 @@ def register(sub: Any, benches: dict[str, Callable[[argparse.Namespace], dict[st
     from .cli_reconstruct import add_reconstruct_commands
 
     add_reconstruct_commands(sub, common)  # reconstruct, view, report and demo
+    from .demo_bench import bench_demo
+
+    benches["demo"] = bench_demo
     from .cli_bench import BENCHES as SCALING_BENCHES
     from .cli_bench import add_bench_arguments
 

@@ -79,3 +79,27 @@ def test_outputs_digest_ignores_the_order_of_executions():
     assert digest == outputs_digest(RunRecord.of({"executions": a["executions"][::-1]}))
     a["executions"][0]["outputs"]["o"] = "h2"
     assert outputs_digest(RunRecord.of(a)) != digest
+
+
+def test_demo_cold_then_warm_in_a_fresh_store(capsys):
+    capsys.readouterr()
+    assert main(["bench", "demo", "--json", "--only", "P02_03", "--set=ablation_study.cv_folds=2", *SETS]) == 0
+    result = json.loads(capsys.readouterr().out)
+    cold, warm = result["cold"], result["warm"]
+    assert [r["pipeline"] for r in cold["runs"]] == [r["pipeline"] for r in warm["runs"]] == ["dataset", "reconstruct-dataset"]
+    assert all(r["failed"] == 0 for r in cold["runs"] + warm["runs"]) and cold["exit"] == warm["exit"] == 0
+    assert cold["runs"][0]["computed"] > 0 and "train_classifier" in cold["runs"][0]["per_node_s"]
+    assert all(r["computed"] == 0 and r["per_node_s"] == {} for r in warm["runs"])  # a warm demo computes nothing
+    assert list(result["viewer_mib"]) == ["P02_03"] and result["largest_viewer"][0] == "P02_03"
+    assert 0 < result["viewer_mib"]["P02_03"] <= result["output_mib"] and result["store_mib"] > 0
+    assert set(result["targets"]["met"]) == {"cold_s", "warm_s", "output_mib", "viewer_mib"}
+
+
+def test_the_demo_command_passes_the_options_on():
+    from pipelines.demo_bench import demo_command
+    from s2s_graph.cli import build_parser
+
+    args = build_parser().parse_args(["bench", "demo", "--only", "A,B", "--set", "x.y=1", "--workers", "2"])
+    command = demo_command(args, "S", "O")
+    assert command[1:9] == ["-m", "s2s_graph.cli", "demo", "--store", "S", "-o", "O", "--quiet"]
+    assert command[9:] == ["--set=x.y=1", "--only=A,B", "--workers", "2"]

@@ -20,6 +20,7 @@ from typing import Any
 from .claims import LEASE_S, claim_or_wait
 from .errors import InputError, S2SError
 from .graph import (
+    DATASET,
     SOURCE_ERROR,
     TASK_PREFIX,
     Binding,
@@ -110,9 +111,10 @@ def execute(spec: Spec, *deps: Ref, lease_s: float = LEASE_S) -> Ref:
 class Scheduler:
     """How to run the graph: a local Dask scheduler or a dask.distributed cluster.
 
-    ``kind`` is ``sync``, ``threads``, ``processes`` or ``distributed``; ``local_workers``
-    starts a LocalCluster of that many worker processes; ``address`` connects to an
-    existing cluster (``tcp://HOST:PORT``).
+    ``kind`` is ``sync``, ``threads``, ``processes``, ``distributed`` or ``auto`` (no
+    ``--scheduler`` given: see :func:`resolve_scheduler`); ``local_workers`` starts a
+    LocalCluster of that many worker processes; ``address`` connects to an existing cluster
+    (``tcp://HOST:PORT``).
     """
 
     kind: str = "processes"
@@ -133,7 +135,8 @@ class Scheduler:
             if kind != "local" or not n.isdigit() or int(n) < 1:
                 raise S2SError(f"expected --cluster local:N with N >= 1, got {cluster!r}")
             return cls("distributed", local_workers=int(n))
-        scheduler = scheduler or "processes"
+        if scheduler is None:
+            return cls("auto", workers=workers)
         if scheduler not in SCHEDULERS:
             raise S2SError(f"expected --scheduler in {SCHEDULERS}, got {scheduler!r}")
         return cls(scheduler, workers=workers)
@@ -227,8 +230,23 @@ def prepare(job: Job, store: Store, overrides: Mapping[str, Mapping[str, Any]]) 
     return Prepared(run_id, params, items, specs)
 
 
+def resolve_scheduler(scheduler: Scheduler, pending: Sequence[Spec], store: Store) -> Scheduler:
+    """The scheduler an ``auto`` run uses for its *pending* executions (any other is kept).
+
+    Executions of at most one item (one sketch, with or without the dataset-level nodes) run
+    in this process: a pool of worker processes takes seconds to start, each importing the
+    stages' libraries, and one item's executions are mostly a chain. More items run on the
+    process pool, or on threads when the store lives in this process.
+    """
+    if scheduler.kind != "auto":
+        return scheduler
+    if len({spec.item for spec in pending} - {DATASET}) <= 1:
+        return Scheduler("sync")
+    return Scheduler("threads" if store.protocol == "memory" else "processes", workers=scheduler.workers)
+
+
 def check_scheduler(store: Store, scheduler: Scheduler) -> None:
-    if store.protocol == "memory" and scheduler.kind not in ("sync", "threads"):
+    if store.protocol == "memory" and scheduler.kind not in ("sync", "threads", "auto"):
         raise S2SError(
             f"store {store.url!r} lives in this process only: expected --scheduler sync or threads, "
             f"got {scheduler.describe()}"
@@ -269,6 +287,7 @@ def run(
     bar_display = Progress(len(prepared.specs), enabled=progress, bar=bar)
     bar_display.add("cached", len(refs)) if refs else None
     if pending:
+        scheduler = resolve_scheduler(scheduler, pending, store)
         refs.update({r.exec_id: r for r in _run_graph(pending, refs, scheduler, bar_display, lease_s)})
     bar_display.close()
     wall = time.perf_counter() - started

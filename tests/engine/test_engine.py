@@ -135,7 +135,8 @@ def test_metrics_from_several_artifacts_prefix_shared_keys(warm_store, cold_reco
         def load(self, h):
             return {"a": {"accuracy": 0.9, "n": 3}, "b": {"edge_f1": 0.5, "n": 7, "rows": [1]}}[h]
 
-    record = {"executions": [{"outputs": {"scores": "a"}}, {"outputs": {"network": "b"}}]}
+    record = {"executions": [{"item": "*", "node": "score", "status": "computed", "outputs": {"scores": "a"}},
+                             {"item": "*", "node": "net", "status": "cached", "outputs": {"network": "b"}}]}
     assert metrics_of(FakeStore(), record, ("scores", "network")) == {
         "accuracy": 0.9, "scores.n": 3, "edge_f1": 0.5, "network.n": 7}
     assert metrics_of(FakeStore(), record, ("missing",)) == {}

@@ -65,3 +65,23 @@ def test_existing_cluster_by_address(job, tmp_path, cold_record):
     assert record["scheduler"].startswith("distributed tcp://")
     assert outputs(record) == outputs(cold_record)
     assert record["summary"]["computed"] == 241
+
+
+def test_no_scheduler_given_is_auto():
+    assert Scheduler.from_options() == Scheduler("auto")
+    assert Scheduler.from_options(workers=3) == Scheduler("auto", workers=3)
+
+
+@pytest.mark.parametrize("overrides, store_kind, expected", [
+    ({"items": {"count": 1}}, "directory", "sync"),  # one item: in this process
+    ({"items": {"count": 3}}, "directory", "processes (2 workers)"),
+    ({"items": {"count": 3}}, "memory", "threads (2 workers)"),  # a memory store cannot cross processes
+])
+def test_auto_runs_one_item_in_process_and_more_on_a_pool(job, tmp_path, overrides, store_kind, expected):
+    from s2s_graph.store import Store
+
+    store = Store(str(tmp_path / "store") if store_kind == "directory" else f"memory://auto-{tmp_path.name}")
+    record = run_quiet(job, store, overrides, scheduler=Scheduler("auto", workers=2))
+    assert record["scheduler"] == expected and record["summary"]["failed"] == 0
+    again = run_quiet(job, store, overrides, scheduler=Scheduler("auto", workers=2))
+    assert again["summary"]["computed"] == 0 and again["scheduler"] == "auto (2 workers)"  # nothing left to run

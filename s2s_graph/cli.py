@@ -177,19 +177,18 @@ def _bench_engine(args: argparse.Namespace) -> dict[str, Any]:
     return bench_engine(_job("engine-bench"), scheduler=scheduler_from_args(args))
 
 
-#: Benchmarks by name: each takes the parsed arguments and returns measured figures.
-BENCHES: dict[str, Any] = {"engine": _bench_engine}
-
-
 def cmd_bench(args: argparse.Namespace) -> int:
-    if args.what not in BENCHES:
-        raise S2SError(f"expected a benchmark in {sorted(BENCHES)}, got {args.what!r}")
-    result = BENCHES[args.what](args)
+    bench = args.benches.get(args.what)
+    if bench is None:
+        raise S2SError(f"expected a benchmark in {sorted(args.benches)}, got {args.what!r}")
+    result = bench(args)
     print(json.dumps(result, indent=2) if args.json else "\n".join(f"{k}: {v}" for k, v in result.items()))
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The ``s2s`` parser; *command* (the subcommand typed) limits the domain modules imported to
+    its own (see :func:`pipelines.commands.register`; None: every command complete)."""
     parser = argparse.ArgumentParser(prog="s2s", description="Strokes2Surface as a cached dataflow graph")
     sub = parser.add_subparsers(dest="command", required=True)
     for name, func, helptext in (
@@ -232,18 +231,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_pipelines)
     from pipelines.commands import register  # the domain commands (import, dataset, …)
 
-    register(sub, BENCHES, add_common_options)
+    # benchmarks by name: each takes the parsed arguments and returns measured figures
+    benches: dict[str, Any] = {"engine": _bench_engine}
+    register(sub, benches, add_common_options, command=command)
     p = sub.add_parser("bench", help="benchmarks that print measured figures")
-    p.add_argument("what", choices=sorted(BENCHES))
+    p.add_argument("what", choices=sorted(benches))
     add_common_options(p, pipeline=False)
-    for add_arguments in {getattr(b, "add_arguments", None) for b in BENCHES.values()} - {None}:
+    for add_arguments in {getattr(b, "add_arguments", None) for b in benches.values()} - {None}:
         add_arguments(p)  # a domain benchmark's own options (e.g. `s2s bench scaling --sizes`)
-    p.set_defaults(func=cmd_bench)
+    p.set_defaults(func=cmd_bench, benches=benches)
     return parser
 
 
+def typed_command(argv: Sequence[str]) -> str:
+    """The subcommand in *argv* (its first word not an option), or ``""`` when there is none."""
+    return next((a for a in argv if not a.startswith("-")), "")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = build_parser(typed_command(argv)).parse_args(argv)
     try:
         return args.func(args)
     except S2SError as exc:

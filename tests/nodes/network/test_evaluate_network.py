@@ -320,6 +320,16 @@ def test_closed_edge_matched_by_closed_curve():
     assert r["curve_deviation"] < 0.1
 
 
+def _closed_curve_network(knots, control):
+    """One closed curve (its first and last control points the same) from and to one node."""
+    return CurveNetwork(
+        node_positions=control[:1].copy(), node_kind=np.array([JUNCTION], np.int8),
+        curve_nodes=np.array([[0, 0]]), knots=Ragged.from_list([knots], dtype=np.float64),
+        control_points=Ragged.from_list([control], dtype=np.float64, width=(3,)),
+        width=np.array([W]), strokes=Ragged.from_list([np.array([0])], dtype=np.int64),
+    )
+
+
 @pytest.mark.parametrize("seam", [np.pi / 2, 0.0])
 def test_a_closed_curves_seam_matches_a_closed_edges_vertex_anywhere_on_the_loop(seam):
     # the GT ring starts at angle 0; the closed curve's seam lies a quarter turn on (or at 0)
@@ -329,12 +339,7 @@ def test_a_closed_curves_seam_matches_a_closed_edges_vertex_anywhere_on_the_loop
     t = np.concatenate([np.zeros(3), np.linspace(0, 1, 11), np.ones(3)])
     control = np.asarray(make_lsq_spline(theta / (2 * np.pi), turned, t, 3).c)
     control[-1] = control[0]
-    net = CurveNetwork(
-        node_positions=control[:1].copy(), node_kind=np.array([JUNCTION], np.int8),
-        curve_nodes=np.array([[0, 0]]), knots=Ragged.from_list([t], dtype=np.float64),
-        control_points=Ragged.from_list([control], dtype=np.float64, width=(3,)),
-        width=np.array([W]), strokes=Ragged.from_list([np.array([0])], dtype=np.int64),
-    )
+    net = _closed_curve_network(t, control)
     sketch = _sketch([circle], [SHAPE], [[0]], vertices=circle[:1], edge_vertices=np.array([[0, 0]]),
                      polylines=[circle])
     r = _evaluate(net, _clusters([100], [0]), sketch)
@@ -351,12 +356,7 @@ def test_a_seam_node_away_from_a_corner_vertex_does_not_match():
     t = np.concatenate([np.zeros(3), np.linspace(0, 1, 31), np.ones(3)])
     control = np.asarray(make_lsq_spline(s / s[-1], loop, t, 3).c)
     control[-1] = control[0]
-    net = CurveNetwork(
-        node_positions=control[:1].copy(), node_kind=np.array([JUNCTION], np.int8),
-        curve_nodes=np.array([[0, 0]]), knots=Ragged.from_list([t], dtype=np.float64),
-        control_points=Ragged.from_list([control], dtype=np.float64, width=(3,)),
-        width=np.array([W]), strokes=Ragged.from_list([np.array([0])], dtype=np.int64),
-    )
+    net = _closed_curve_network(t, control)
     sketch = _sketch([loop], [SHAPE], [[0, 1, 2]], vertices=vertices, edge_vertices=edge_vertices)
     r = _evaluate(net, _clusters([100], [0]), sketch)
     assert r["n_matched_junctions"] == 0 and r["edge_f1"] == 0.0

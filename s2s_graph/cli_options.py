@@ -28,7 +28,8 @@ def add_common_options(p: argparse.ArgumentParser, *, pipeline: bool = True) -> 
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="NODE.PARAM=VALUE",
                    help="override a parameter (repeatable)")
     p.add_argument("--params", metavar="FILE.toml", help="parameter overrides as [node] tables")
-    p.add_argument("--scheduler", choices=("sync", "threads", "processes"), help="local Dask scheduler")
+    p.add_argument("--scheduler", choices=("sync", "threads", "processes"),
+                   help="local Dask scheduler (default: a run of one item in this process, more items on processes)")
     p.add_argument("--workers", type=int, help="worker count for threads/processes (default: all cores)")
     p.add_argument("--cluster", metavar="local:N", help="start a dask.distributed LocalCluster of N workers")
     p.add_argument("--address", metavar="tcp://HOST:PORT", help="use an existing dask.distributed scheduler")

@@ -99,22 +99,17 @@ def seam_nodes(ends) -> frozenset[int]:
     return frozenset(a for a, b in ends if a == b and count[a] == 2)
 
 
-def close_loops(sampled, width: np.ndarray, conn_slot: np.ndarray, scale: float, angle: float) -> np.ndarray:
-    """(k, 2) end-slot pairs (2c, 2c + 1) of the curves whose own two free ends face each other.
+def closed_curves(sampled, width: np.ndarray, scale: float, angle: float) -> np.ndarray:
+    """(C,) bool: the curves whose own two ends face each other (a closed curve's seam).
 
-    A curve is never connected to itself, so a closed stroke's curve keeps two free ends at
-    its seam. Both ends of curve c free (in no row of *conn_slot*), closer than
-    ``scale × w_c``, with outward tangents antiparallel within *angle* and (apart) each
-    pointing at the other within *angle*, as :func:`continuations` asks of two curves: the
-    curve continues through the seam, and the pair joins its ends at one node.
+    Ends closer than ``scale × w_c``, with outward tangents antiparallel within *angle* and
+    (apart) each pointing at the other within *angle*, as :func:`continuations` asks of two
+    curves: the curve continues through the seam.
     """
-    c_count = len(width)
-    taken = np.zeros(2 * c_count, bool)
-    taken[conn_slot[(conn_slot >= 0) & (conn_slot < 2 * c_count)]] = True
     cos = np.cos(angle)
-    out = []
-    for c in np.flatnonzero(~taken[0::2] & ~taken[1::2]):
-        spline = sampled.splines[int(c)]
+    out = np.zeros(len(width), bool)
+    for c in range(len(width)):
+        spline = sampled.splines[c]
         start, end = spline(0.0), spline(1.0)
         out_start, out_end = -spline(0.0, nu=1), spline(1.0, nu=1)
         norms = np.linalg.norm(out_start), np.linalg.norm(out_end)
@@ -127,8 +122,22 @@ def close_loops(sampled, width: np.ndarray, conn_slot: np.ndarray, scale: float,
             continue
         if d > 0 and (float(out_end @ gap) < cos * d or float(-out_start @ gap) < cos * d):
             continue
-        out.append((2 * int(c), 2 * int(c) + 1))
-    return np.array(out, np.int64).reshape(-1, 2)
+        out[c] = True
+    return out
+
+
+def close_loops(closed: np.ndarray, conn_slot: np.ndarray) -> np.ndarray:
+    """(k, 2) end-slot pairs (2c, 2c + 1) of the *closed* curves (see :func:`closed_curves`)
+    whose two ends are both still free (in no row of *conn_slot*).
+
+    A curve is never connected to itself, so a closed stroke's curve keeps two free ends at
+    its seam; the pair joins them at one node.
+    """
+    c_count = len(closed)
+    taken = np.zeros(2 * c_count, bool)
+    taken[conn_slot[(conn_slot >= 0) & (conn_slot < 2 * c_count)]] = True
+    c = np.flatnonzero(closed & ~taken[0::2] & ~taken[1::2])
+    return np.stack([2 * c, 2 * c + 1], axis=1).astype(np.int64).reshape(-1, 2)
 
 
 def absorb_corner_hooks(pieces, ends, polylines, sampled, strokes, limit: np.ndarray):

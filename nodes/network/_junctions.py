@@ -9,7 +9,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.interpolate import BSpline
+from scipy import sparse
 from scipy.optimize import minimize
+from scipy.sparse.csgraph import connected_components
 
 from ._splines import grow_fit
 from scipy.spatial import cKDTree
@@ -85,14 +87,19 @@ def sample_curves(knots: list[np.ndarray], control: list[np.ndarray], spacing: n
     )
 
 
-def find_connections(sampled: Sampled, width: np.ndarray, radius_scale: float) -> tuple[np.ndarray, np.ndarray]:
+def find_connections(sampled: Sampled, width: np.ndarray, radius_scale: float, *, max_per_pair: int = 1,
+                     separation: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Curve pairs closer than ``radius_scale × min(w_i, w_j)`` and their closest samples.
 
     Returns ``(pairs, samples)``: (K, 2) curve indices i < j, sorted, and (K, 2) global
     sample indices of the closest sample pair (on i, on j). One KD-tree over all samples
     (tagged by their curve) lists every sample pair within the largest radius; pairs are
     then filtered by their own radius, and the closest pair per curve pair is kept (ties
-    broken by sample index).
+    broken by sample index). With *max_per_pair* > 1 a curve pair keeps up to that many
+    connections, one per *contact* (see :func:`contacts`), closest first: the closest
+    sample pair of each further contact, when it lies at least ``separation × w`` in arc
+    length from every connection kept so far along both curves (w the curve's own width).
+    Rows of one curve pair are consecutive, closest first.
     """
     if len(width) < 2:
         return np.zeros((0, 2), np.int64), np.zeros((0, 2), np.int64)
@@ -112,7 +119,54 @@ def find_connections(sampled: Sampled, width: np.ndarray, radius_scale: float) -
     a, b, ca, cb = a[order], b[order], ca[order], cb[order]
     first = np.ones(len(ca), bool)
     first[1:] = (ca[1:] != ca[:-1]) | (cb[1:] != cb[:-1])
-    return np.stack([ca[first], cb[first]], axis=1), np.stack([a[first], b[first]], axis=1)
+    keep = first.copy()
+    if max_per_pair > 1:
+        bounds = np.append(np.flatnonzero(first), len(ca))
+        for lo, hi in zip(bounds[:-1], bounds[1:]):
+            if hi - lo > 1:
+                keep[lo:hi] = _separate_contacts(sampled, a[lo:hi], b[lo:hi], separation * width[ca[lo]],
+                                                 separation * width[cb[lo]], max_per_pair)
+    return np.stack([ca[keep], cb[keep]], axis=1), np.stack([a[keep], b[keep]], axis=1)
+
+
+def contacts(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Contact label of each close sample pair ``(a[k], b[k])`` of one curve pair.
+
+    *a*, *b*: (K,) global sample indices on the two curves. A run is a stretch of
+    consecutive samples of one curve that are all in some close pair; the runs on the two
+    curves linked by close pairs (connected components, ``scipy.sparse.csgraph``) are one
+    contact: one place where the curves meet, separated from the next by a stretch where
+    they are farther apart than the connection radius.
+    """
+    runs = []
+    for g in (a, b):
+        values, inverse = np.unique(g, return_inverse=True)
+        run = np.concatenate([[0], np.cumsum(np.diff(values) > 1)])
+        runs.append(run[inverse])
+    n_a = int(runs[0].max()) + 1
+    n = n_a + int(runs[1].max()) + 1
+    graph = sparse.csr_matrix((np.ones(len(a)), (runs[0], n_a + runs[1])), shape=(n, n))
+    _, component = connected_components(graph, directed=False)
+    return component[runs[0]]
+
+
+def _separate_contacts(sampled: Sampled, a: np.ndarray, b: np.ndarray, gap_a: float, gap_b: float,
+                       limit: int) -> np.ndarray:
+    """Which rows of one curve pair's close sample pairs (closest first) are its connections."""
+    label = contacts(a, b)
+    keep = np.zeros(len(a), bool)
+    seen: set[int] = set()
+    for k in range(len(a)):
+        if int(label[k]) in seen:
+            continue
+        seen.add(int(label[k]))
+        kept = np.flatnonzero(keep)
+        if np.all(np.abs(sampled.s[a[kept]] - sampled.s[a[k]]) >= gap_a) and \
+                np.all(np.abs(sampled.s[b[kept]] - sampled.s[b[k]]) >= gap_b):
+            keep[k] = True
+            if len(kept) + 1 >= limit:
+                break
+    return keep
 
 
 def junction_point(points: np.ndarray, tangents: np.ndarray, scale: float, regularization: float,

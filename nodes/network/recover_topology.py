@@ -12,6 +12,7 @@ from s2s_graph.artifacts import Ragged
 from ._joins import (
     absorb_corner_hooks,
     close_loops,
+    closed_curves,
     collapse_short_links,
     continuations,
     drop_junction_loops,
@@ -43,6 +44,7 @@ def recover_topology(
     min_spur_length: float = 4.0,
     continuation_scale: float = 4.0,
     continuation_angle: float = np.pi / 6,
+    seam_angle: float = np.pi / 6,
     snap_scale: float = 4.0,
     snap_angle: float = np.pi / 4,
     reach_scale: float = 4.0,
@@ -54,6 +56,8 @@ def recover_topology(
     link_scale: float = 0.0,
     max_fit_error: float = 0.25,
     max_control_points: int = 64,
+    max_pair_connections: int = 1,
+    pair_separation: float = 4.0,
 ) -> CurveNetwork:
     """Join curves that nearly meet at junctions, split curves at T-junctions, refit them.
 
@@ -66,6 +70,15 @@ def recover_topology(
     dropped, the rest kept when closer than ``r_ij = radius_scale × min(w_i, w_j)``, and the
     closest pair of samples per curve pair is its connection (at most one per pair, as in
     the paper; ties go to the lower sample index). A curve is never connected to itself.
+    With ``max_pair_connections`` > 1 a curve pair that meets at several places keeps up to
+    that many connections, one per place: the sample pairs within the radius split into
+    contacts (runs of consecutive samples on either curve, linked by their close pairs), and
+    the closest pair of each contact is a connection, closest contact first, when it lies
+    at least ``pair_separation`` × the curve's width in arc length from the connections
+    kept so far, along both curves. A later one that would constrain an end of a curve
+    already constrained by a connection of the same pair (see below) is dropped: one curve
+    end is one junction. Our addition: two strokes drawn over each other at a small angle,
+    or weaving about each other, cross more than once, and each crossing is a junction.
 
     **Ends and splits.** On each side of a connection the closest sample lies at arc length
     *s* on a curve of length *L*. It is *near an end* when ``min(s, L − s) <=
@@ -93,14 +106,17 @@ def recover_topology(
     once. Our addition: an edge drawn as two strokes that stop short of each other by more
     than the connection radius gives two clusters and two curves.
 
-    **Closed curves.** A curve whose own two ends are still free and face each other by the
-    same test (closer than ``continuation_scale × w``, tangents within
-    ``continuation_angle``) is closed: its ends join at one node (a junction of degree 2,
-    placed as below), so the curve starts and ends there (``curve_nodes`` row ``(n, n)``, first
-    and last control points equal); its refit keeps the tangent continuous through that seam
-    (the second and second-last control points mirror each other about it, with at least 5
-    control points). Our addition: a curve is never connected to itself, and a closed stroke (a
-    rim, a circle) would otherwise keep two free ends at its seam.
+    **Closed curves.** A curve whose own two ends face each other by the same test (closer
+    than ``continuation_scale × w``, tangents within ``seam_angle``) is closed: it has no
+    ends but its seam, so a connection counts as at an end (above) only within the curve's
+    own connection radius of it, not within ``endpoint_fraction`` of its length; when both
+    ends are still free they join at one node (a junction of degree 2, placed as below), so
+    the curve starts and ends there (``curve_nodes`` row ``(n, n)``, first and last control
+    points equal); its refit keeps the tangent continuous through that seam (the second and
+    second-last control points mirror each other about it, with at least 5 control points).
+    Our addition: a curve is never connected to itself, and a closed stroke (a rim, a circle)
+    would otherwise keep two free ends at its seam, or lose the seam to a curve crossing it
+    a few centimetres away.
 
     **Junctions.** Constrained ends and split points are nodes of the "must meet" graph
     (one edge per connection); each connected component is one junction. Its point
@@ -208,6 +224,12 @@ def recover_topology(
         a clean stroke's curve stays within half a width of it.
     max_control_points : int, default 64
         Most control points of an output curve (>= ``n_control_points``).
+    max_pair_connections : int, default 1
+        Most connections between one pair of curves, >= 1 (see **Connections**; 1: the
+        paper's one per pair).
+    pair_separation : float, default 4.0
+        Least arc length between two connections of one curve pair along each of the two
+        curves, × that curve's width, >= 0 (used when ``max_pair_connections`` > 1).
     regularization : float, default 10.0
         Weight of the pull towards the mean of a junction's end positions, > 0 (see
         **Junctions**). Our choice: measured on real (CASSIE) and simulated sketches against
@@ -219,7 +241,10 @@ def recover_topology(
         another often stops more than the 1.5-width radius short of it.
     continuation_angle : float, default π / 6
         Largest turn between two curves for a continuation and for merging two curves at a
-        junction of degree 2, and at a closed curve's seam, radians in [0, π / 2] (0: none).
+        junction of degree 2, radians in [0, π / 2] (0: none).
+    seam_angle : float, default π / 6
+        Largest turn at a closed curve's seam (see **Closed curves**), radians in [0, π / 2]
+        (0: no curve is closed).
     snap_scale : float, default 4.0
         A free end joins the nearest junction within this × its width that it points at
         (see **Snapping**), >= 0 (0: never).
@@ -288,6 +313,11 @@ def recover_topology(
     if not (np.isfinite(split_merge_scale) and split_merge_scale >= 0):
         raise ValueError(f"expected split_merge_scale >= 0, got {split_merge_scale}")
     check_fit_parameters(n_control_points, max_fit_error, max_control_points)
+    if isinstance(max_pair_connections, bool) or not isinstance(max_pair_connections, (int, np.integer)) \
+            or max_pair_connections < 1:
+        raise ValueError(f"expected an integer max_pair_connections >= 1, got {max_pair_connections!r}")
+    if not (np.isfinite(pair_separation) and pair_separation >= 0):
+        raise ValueError(f"expected pair_separation >= 0, got {pair_separation}")
     if not (np.isfinite(junction_loop_scale) and junction_loop_scale >= 0):
         raise ValueError(f"expected junction_loop_scale >= 0, got {junction_loop_scale}")
     if not (np.isfinite(corner_hook_length) and corner_hook_length >= 0):
@@ -296,6 +326,8 @@ def recover_topology(
         raise ValueError(f"expected continuation_scale >= 0, got {continuation_scale}")
     if not (np.isfinite(continuation_angle) and 0 <= continuation_angle <= np.pi / 2):
         raise ValueError(f"expected continuation_angle in [0, pi/2], got {continuation_angle}")
+    if not (np.isfinite(seam_angle) and 0 <= seam_angle <= np.pi / 2):
+        raise ValueError(f"expected seam_angle in [0, pi/2], got {seam_angle}")
     if not (np.isfinite(snap_scale) and snap_scale >= 0):
         raise ValueError(f"expected snap_scale >= 0, got {snap_scale}")
     if not (np.isfinite(snap_angle) and 0 < snap_angle <= np.pi):
@@ -315,7 +347,8 @@ def recover_topology(
     knots, control = checked_splines(curves.knots, curves.control_points)
     spacing = width / samples_per_width
     sampled = sample_curves(knots, control, spacing)
-    pairs, samples = find_connections(sampled, width, radius_scale)
+    pairs, samples = find_connections(sampled, width, radius_scale, max_per_pair=int(max_pair_connections),
+                                      separation=pair_separation)
     if (min_isolated_length > 0 or min_spur_length > 0) and c_count:
         n_connections = np.bincount(pairs.ravel(), minlength=c_count)
         mark = ((n_connections == 0) & (sampled.length < min_isolated_length * width)) | \
@@ -332,17 +365,23 @@ def recover_topology(
                 samples_per_width=samples_per_width, endpoint_fraction=endpoint_fraction,
                 n_control_points=n_control_points, regularization=regularization, min_isolated_length=0.0,
                 min_spur_length=0.0,
-                continuation_scale=continuation_scale, continuation_angle=continuation_angle,
+                continuation_scale=continuation_scale, continuation_angle=continuation_angle, seam_angle=seam_angle,
                 snap_scale=snap_scale, snap_angle=snap_angle, reach_scale=reach_scale, reach_angle=reach_angle,
                 reach_parallel=reach_parallel, corner_hook_length=corner_hook_length,
                 split_merge_scale=split_merge_scale, junction_loop_scale=junction_loop_scale,
                 link_scale=link_scale, max_fit_error=max_fit_error, max_control_points=max_control_points,
+                max_pair_connections=max_pair_connections, pair_separation=pair_separation,
             )
             return dataclasses.replace(network, dropped=dropped)
 
     # Ends and splits. Slots: 2c = start of curve c, 2c + 1 = its end, 2C + k = split k.
     own_radius = radius_scale * width
     threshold = np.maximum(endpoint_fraction * sampled.length, own_radius)
+    closed = closed_curves(sampled, width, continuation_scale, seam_angle) if continuation_scale > 0 and \
+        seam_angle > 0 else np.zeros(c_count, bool)
+    threshold[closed] = own_radius[closed]
+    if max_pair_connections > 1:
+        pairs, samples = _one_end_per_pair(pairs, samples, sampled, threshold)
     if reach_scale > radius_scale and reach_angle > 0 and c_count > 1:
         extra_pairs, extra_samples = reach_free_ends(sampled, width, pairs, samples, threshold, reach_scale, reach_angle,
                                                        reach_parallel)
@@ -380,8 +419,8 @@ def recover_topology(
     if continuation_scale > 0 and continuation_angle > 0 and c_count > 1:
         extra = continuations(sampled, width, conn_slot, continuation_scale, continuation_angle)
         conn_slot = np.concatenate([conn_slot, extra]) if len(extra) else conn_slot
-    if continuation_scale > 0 and continuation_angle > 0 and c_count:
-        seams = close_loops(sampled, width, conn_slot, continuation_scale, continuation_angle)
+    if closed.any():
+        seams = close_loops(closed, conn_slot)
         conn_slot = np.concatenate([conn_slot, seams]) if len(seams) else conn_slot
     graph = sparse.csr_matrix((np.ones(len(conn_slot)), (conn_slot[:, 0], conn_slot[:, 1])), shape=(n_slots, n_slots))
     _, component = connected_components(graph, directed=False)
@@ -483,6 +522,27 @@ def recover_topology(
         width=np.array([r[4] for r in rows], np.float64),
         strokes=Ragged.from_list([r[5] for r in rows], dtype=np.int64),
     )
+
+
+def _one_end_per_pair(pairs: np.ndarray, samples: np.ndarray, sampled, threshold: np.ndarray
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """The connections without those that constrain a curve end (see **Ends and splits**)
+    already constrained by an earlier connection of the same curve pair."""
+    taken: set[tuple[int, int, int]] = set()
+    keep = np.ones(len(pairs), bool)
+    for k in range(len(pairs)):
+        key = (int(pairs[k, 0]), int(pairs[k, 1]))
+        slots = []
+        for side in (0, 1):
+            c, g = int(pairs[k, side]), int(samples[k, side])
+            s, length = float(sampled.s[g]), float(sampled.length[c])
+            if min(s, length - s) <= threshold[c]:
+                slots.append(2 * c + (0 if s <= length - s else 1))
+        if any((*key, slot) in taken for slot in slots):
+            keep[k] = False
+        else:
+            taken.update((*key, slot) for slot in slots)
+    return pairs[keep], samples[keep]
 
 
 def _subset(curves: EdgeCurves, rows: np.ndarray) -> EdgeCurves:

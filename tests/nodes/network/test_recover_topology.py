@@ -243,10 +243,42 @@ def test_a_closed_curve_has_its_two_ends_at_one_node(gap):
 
 
 @pytest.mark.parametrize("gap, kwargs", [(6 * W, {}), (0.0, {"continuation_scale": 0.0}),
-                                         (0.0, {"continuation_angle": 0.0})])
+                                         (0.0, {"seam_angle": 0.0})])
 def test_a_curve_whose_ends_stay_apart_is_not_closed(gap, kwargs):
     net = recover_topology(_closed_curves([_open_circle(gap)]), **kwargs)
     assert net.n_curves == 1 and np.all(net.node_kind == FREE_END) and len(net.node_kind) == 2
+
+
+def test_a_closed_curve_is_closed_without_continuations():
+    # continuation_angle 0 turns off continuations and merges, not the seam
+    net = recover_topology(_closed_curves([_open_circle(0.0)]), continuation_angle=0.0)
+    np.testing.assert_array_equal(net.curve_nodes, [[0, 0]])
+    np.testing.assert_array_equal(net.node_kind, [JUNCTION])
+
+
+def _circle_crossed_near_its_seam() -> EdgeCurves:
+    """A closed circle (radius 0.1 m, seam at angle 0) and a radial line crossing it 5 W of arc from the seam,
+    within endpoint_fraction of the circle's length."""
+    angle = 5 * W / 0.1
+    direction = np.array([np.cos(angle), np.sin(angle), 0.0])
+    line = np.stack([0.05 * direction, 0.15 * direction]) + [0, 0, 0.2 * W]
+    curves = _closed_curves([_open_circle(0.0), line])
+    straight = _curves([line])
+    return dataclasses.replace(
+        curves, knots=Ragged.from_list([curves.knots[0], straight.knots[0]], dtype=np.float64),
+        control_points=Ragged.from_list([curves.control_points[0], straight.control_points[0]], dtype=np.float64,
+                                        width=(3,)))
+
+
+def test_a_closed_curve_crossed_near_its_seam_keeps_its_seam():
+    net = recover_topology(_circle_crossed_near_its_seam(), continuation_angle=0.0)
+    assert net.n_curves == 4 and sorted(_degree(net).tolist()) == [1, 1, 2, 4]
+    seam = net.node_positions[_degree(net) == 2][0]
+    assert np.linalg.norm(seam - [0.1, 0, 0]) < W
+    _assert_ends_on_nodes(net)
+    # by default the pieces merge through the smooth seam: the circle runs from the crossing round to it
+    merged = recover_topology(_circle_crossed_near_its_seam())
+    assert sorted(_degree(merged).tolist()) == [1, 1, 4] and np.sum(merged.node_kind == FREE_END) == 2
 
 
 def test_a_hairpin_whose_ends_lie_side_by_side_is_not_closed():
@@ -377,6 +409,39 @@ def test_parallel_curves_one_width_apart_connect():
     lines = [_seg([0, 0, 0], [0.2, 0, 0]), _seg([0, W, 0], [0.2, W, 0])]
     net = recover_topology(_curves(lines))
     assert np.any(net.node_kind == JUNCTION)
+
+
+def _shallow_double_crossing() -> list[np.ndarray]:
+    """A straight host and a shallow arc crossing it twice, at x = ±0.1 m and 17°, 3 W below it between."""
+    x = np.linspace(-0.15, 0.15, 61)
+    arc = np.stack([x, 1.5 * (x**2 - 0.01), np.full_like(x, 0.2 * W)], axis=1)
+    return [_seg([-0.2, 0, 0], [0.2, 0, 0]), arc]
+
+
+def test_by_default_a_curve_pair_crossing_twice_keeps_one_connection():
+    net = recover_topology(_curves(_shallow_double_crossing()))
+    assert net.n_curves == 4 and sorted(_degree(net).tolist()) == [1] * 4 + [4]
+
+
+def test_a_curve_pair_crossing_twice_gets_a_junction_at_each_crossing_with_max_pair_connections():
+    net = recover_topology(_curves(_shallow_double_crossing()), max_pair_connections=2)
+    assert net.n_curves == 6 and sorted(_degree(net).tolist()) == [1] * 4 + [4, 4]
+    junctions = net.node_positions[net.node_kind == JUNCTION]
+    np.testing.assert_allclose(np.sort(junctions[:, 0]), [-0.1, 0.1], atol=W)
+    _assert_ends_on_nodes(net)
+    # crossings closer than pair_separation widths along the curves stay one connection
+    apart = recover_topology(_curves(_shallow_double_crossing()), max_pair_connections=2, pair_separation=50.0)
+    assert apart.n_curves == 4
+
+
+def test_curves_drawn_over_each_other_along_a_stretch_meet_once_with_max_pair_connections():
+    # one contact 0.2 m long (within 1.5 W all along): one connection, as by default
+    lines = [_seg([0, 0, 0], [0.2, 0, 0]), _seg([0.05, 0.5 * W, 0], [0.25, 0.5 * W, 0])]
+    default = recover_topology(_curves(lines))
+    several = recover_topology(_curves(lines), max_pair_connections=3)
+    assert several.n_curves == default.n_curves
+    np.testing.assert_array_equal(several.curve_nodes, default.curve_nodes)
+    np.testing.assert_allclose(several.node_positions, default.node_positions, rtol=0, atol=1e-12)
 
 
 def test_closed_triangle_gives_three_junctions_of_degree_two():
@@ -528,6 +593,7 @@ def test_n_control_points_sets_the_output_spline_size():
     ({"corner_hook_length": float("inf")}, r"expected corner_hook_length >= 0, got inf"),
     ({"continuation_scale": -1.0}, r"expected continuation_scale >= 0, got -1.0"),
     ({"continuation_angle": 2.0}, r"expected continuation_angle in \[0, pi/2\], got 2.0"),
+    ({"seam_angle": -0.1}, r"expected seam_angle in \[0, pi/2\], got -0.1"),
     ({"snap_scale": -1.0}, r"expected snap_scale >= 0, got -1.0"),
     ({"min_spur_length": -1.0}, r"expected min_spur_length >= 0, got -1.0"),
     ({"snap_angle": 0.0}, r"expected snap_angle in \(0, pi\], got 0.0"),
@@ -540,6 +606,9 @@ def test_n_control_points_sets_the_output_spline_size():
     ({"link_scale": float("nan")}, r"expected link_scale >= 0, got nan"),
     ({"max_fit_error": -0.1}, r"expected max_fit_error >= 0, got -0.1"),
     ({"max_control_points": 3}, r"expected an integer max_control_points >= n_control_points \(4\), got 3"),
+    ({"max_pair_connections": 0}, r"expected an integer max_pair_connections >= 1, got 0"),
+    ({"max_pair_connections": 2.0}, r"expected an integer max_pair_connections >= 1, got 2.0"),
+    ({"pair_separation": -1.0}, r"expected pair_separation >= 0, got -1.0"),
 ])
 def test_invalid_parameters_are_rejected(kwargs, match):
     with pytest.raises(ValueError, match=match):

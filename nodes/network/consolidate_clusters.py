@@ -91,6 +91,10 @@ def consolidate_clusters(
     H of the path are inserted at their projection; farther ones (spurs) are dropped. The
     order is reversed when it runs against the drawing direction of the cluster's strokes
     (sum over the strokes of (last − first point) · (last − first ordered point) < 0).
+    A closed loop (see ``closed_loops``) is ordered round from the point nearest the first
+    point of its first stroke (lowest index), so its seam is where that stroke starts: the
+    tree's diameter ends, where the order would otherwise start, lie anywhere on the loop,
+    and the seam is a node of the network. Our addition.
 
     **Fit.** A least-squares cubic B-spline (``scipy.interpolate.make_lsq_spline``) with
     ``n_control_points`` control points, the first and last ordered point weighted
@@ -259,6 +263,9 @@ def consolidate_clusters(
         for piece, piece_strokes in zip(pieces, ids):
             ordered = order_piece(tree, piece, p, h, closed_loops=closed_loops)
             chain = p[ordered]
+            if closed_loops and _is_closed(chain, h):
+                start = int(np.argmin(np.linalg.norm(chain - points[offsets[int(np.min(piece_strokes))]], axis=1)))
+                chain = np.roll(chain, -start, axis=0)
             if np.dot(drawn, chain[-1] - chain[0]) < 0:
                 chain = chain[::-1]
             ink = h / thickness_scale

@@ -362,6 +362,16 @@ def test_a_closed_loop_gives_one_curve_round_the_whole_loop():
     assert len(half.points[0]) < 0.6 * len(strokes.points[0]) and _gap(half, loop) > 0.25  # a half is lost
 
 
+
+@pytest.mark.parametrize("seam", [1.0, 2.5, 4.0])
+def test_a_closed_loop_starts_and_ends_where_its_stroke_starts(seam):
+    t = seam + np.linspace(0.0, 2 * np.pi, 800)
+    loop = np.column_stack([0.25 * np.cos(t), 0.25 * np.sin(t), np.zeros_like(t)])
+    strokes = make_strokes([loop])
+    curves = consolidate_clusters(strokes, make_clusters(strokes, [0]))
+    ends = _sample(curves, 0, 2)
+    assert np.linalg.norm(ends - loop[0], axis=1).max() <= W
+
 def test_control_points_are_added_until_a_rounded_part_is_followed():
     x = np.linspace(0.0, 0.5, 1500)  # four waves of amplitude 6 widths
     arc = np.column_stack([x, 6 * W * np.sin(2 * np.pi * x / 0.125), np.zeros_like(x)])

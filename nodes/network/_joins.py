@@ -104,7 +104,8 @@ def closed_curves(sampled, width: np.ndarray, scale: float, angle: float) -> np.
 
     Ends closer than ``scale × w_c``, with outward tangents antiparallel within *angle* and
     (apart) each pointing at the other within *angle*, as :func:`continuations` asks of two
-    curves: the curve continues through the seam.
+    curves: the curve continues through the seam. *angle* π asks only that the ends are that
+    close.
     """
     cos = np.cos(angle)
     out = np.zeros(len(width), bool)
@@ -128,15 +129,16 @@ def closed_curves(sampled, width: np.ndarray, scale: float, angle: float) -> np.
 
 def close_loops(closed: np.ndarray, conn_slot: np.ndarray) -> np.ndarray:
     """(k, 2) end-slot pairs (2c, 2c + 1) of the *closed* curves (see :func:`closed_curves`)
-    whose two ends are both still free (in no row of *conn_slot*).
+    with at least one end still free (in no row of *conn_slot*).
 
     A curve is never connected to itself, so a closed stroke's curve keeps two free ends at
-    its seam; the pair joins them at one node.
+    its seam, or one beside the junction its other end joined there; the pair joins its two
+    ends at one node (that junction, if any).
     """
     c_count = len(closed)
     taken = np.zeros(2 * c_count, bool)
     taken[conn_slot[(conn_slot >= 0) & (conn_slot < 2 * c_count)]] = True
-    c = np.flatnonzero(closed & ~taken[0::2] & ~taken[1::2])
+    c = np.flatnonzero(closed & ~(taken[0::2] & taken[1::2]))
     return np.stack([2 * c, 2 * c + 1], axis=1).astype(np.int64).reshape(-1, 2)
 
 

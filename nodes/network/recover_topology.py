@@ -107,16 +107,19 @@ def recover_topology(
     than the connection radius gives two clusters and two curves.
 
     **Closed curves.** A curve whose own two ends face each other by the same test (closer
-    than ``continuation_scale × w``, tangents within ``seam_angle``) is closed: it has no
-    ends but its seam, so a connection counts as at an end (above) only within the curve's
-    own connection radius of it, not within ``endpoint_fraction`` of its length; when both
-    ends are still free they join at one node (a junction of degree 2, placed as below), so
-    the curve starts and ends there (``curve_nodes`` row ``(n, n)``, first and last control
-    points equal); its refit keeps the tangent continuous through that seam (the second and
-    second-last control points mirror each other about it, with at least 5 control points).
-    Our addition: a curve is never connected to itself, and a closed stroke (a rim, a circle)
-    would otherwise keep two free ends at its seam, or lose the seam to a curve crossing it
-    a few centimetres away.
+    than ``continuation_scale × w``, tangents within ``seam_angle``), or lie within its own
+    connection radius ``radius_scale × w`` of each other whatever their tangents (a loop
+    drawn from a corner back to it), is closed: it has no ends but its seam, so a
+    connection counts as at an end (above) only within the curve's own connection radius
+    of it, not within ``endpoint_fraction`` of its length; when an end is still free the
+    two join at one node (a junction of degree 2 placed as below, or the junction the other
+    end met at the seam), so the curve starts and ends there (``curve_nodes`` row ``(n,
+    n)``, first and last control points equal). When its ends face each other its refit
+    keeps the tangent continuous through that seam (the second and second-last control
+    points mirror each other about it, with at least 5 control points); a seam at a corner
+    stays a corner. Our addition: a curve is never connected to itself, and a closed stroke
+    (a rim, a circle) would otherwise keep two free ends at its seam, or lose the seam to a
+    curve crossing it a few centimetres away. ``seam_angle`` 0 closes no curve.
 
     **Junctions.** Constrained ends and split points are nodes of the "must meet" graph
     (one edge per connection); each connected component is one junction. Its point
@@ -377,8 +380,9 @@ def recover_topology(
     # Ends and splits. Slots: 2c = start of curve c, 2c + 1 = its end, 2C + k = split k.
     own_radius = radius_scale * width
     threshold = np.maximum(endpoint_fraction * sampled.length, own_radius)
-    closed = closed_curves(sampled, width, continuation_scale, seam_angle) if continuation_scale > 0 and \
+    smooth_seam = closed_curves(sampled, width, continuation_scale, seam_angle) if continuation_scale > 0 and \
         seam_angle > 0 else np.zeros(c_count, bool)
+    closed = smooth_seam | (closed_curves(sampled, width, radius_scale, np.pi) if seam_angle > 0 else False)
     threshold[closed] = own_radius[closed]
     if max_pair_connections > 1:
         pairs, samples = _one_end_per_pair(pairs, samples, sampled, threshold)
@@ -498,7 +502,7 @@ def recover_topology(
         pieces, ends, polylines = collapse_short_links(pieces, ends, polylines, positions, kinds, terms, width,
                                                        link_scale, place)
     fit = {"n_control": n_control_points, "max_fit_error": max_fit_error, "max_control": max_control_points,
-           "seams": seam_nodes(ends)}
+           "seams": seam_nodes(ends) & {int(node_of_slot[2 * c]) for c in np.flatnonzero(smooth_seam)}}
     chains = merge_chains(pieces, ends, kinds, sampled, continuation_angle)
     rows: list[tuple[int, int, np.ndarray, np.ndarray, float, np.ndarray]] = []  # start, end, knots, control, width, strokes
     for chain in chains:

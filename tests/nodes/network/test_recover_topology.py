@@ -242,7 +242,7 @@ def test_a_closed_curve_has_its_two_ends_at_one_node(gap):
     np.testing.assert_allclose(_spline(net, 0)(0.0, nu=1), _spline(net, 0)(1.0, nu=1), rtol=1e-9, atol=1e-12)
 
 
-@pytest.mark.parametrize("gap, kwargs", [(6 * W, {}), (0.0, {"continuation_scale": 0.0}),
+@pytest.mark.parametrize("gap, kwargs", [(6 * W, {}), (3 * W, {"continuation_scale": 0.0}),
                                          (0.0, {"seam_angle": 0.0})])
 def test_a_curve_whose_ends_stay_apart_is_not_closed(gap, kwargs):
     net = recover_topology(_closed_curves([_open_circle(gap)]), **kwargs)
@@ -280,6 +280,34 @@ def test_a_closed_curve_crossed_near_its_seam_keeps_its_seam():
     merged = recover_topology(_circle_crossed_near_its_seam())
     assert sorted(_degree(merged).tolist()) == [1, 1, 4] and np.sum(merged.node_kind == FREE_END) == 2
 
+
+
+def test_a_closed_curve_crossed_at_its_seam_has_both_ends_at_that_junction():
+    # the crossing constrains the nearer end only; the other end joins it there instead of staying free
+    line = np.stack([[0.05, 0, 0.2 * W], [0.15, 0, 0.2 * W]])
+    curves = _closed_curves([_open_circle(0.0), line])
+    straight = _curves([line])
+    curves = dataclasses.replace(
+        curves, knots=Ragged.from_list([curves.knots[0], straight.knots[0]], dtype=np.float64),
+        control_points=Ragged.from_list([curves.control_points[0], straight.control_points[0]], dtype=np.float64,
+                                        width=(3,)))
+    net = recover_topology(curves, continuation_angle=0.0)
+    assert sorted(_degree(net).tolist()) == [1, 1, 4] and np.sum(net.node_kind == FREE_END) == 2
+    circle = [c for c in range(net.n_curves) if net.strokes[c][0] == 0]
+    assert len(circle) == 1 and net.curve_nodes[circle[0], 0] == net.curve_nodes[circle[0], 1]
+
+
+def test_a_loop_drawn_from_a_corner_back_to_it_is_closed_at_that_corner():
+    triangle = np.array([[0, 0, 0], [0.2, 0, 0], [0.1, 0.17, 0], [0, 0, 0]], float)
+    path = np.concatenate([np.linspace(triangle[k], triangle[k + 1], 60, endpoint=False) for k in range(3)]
+                          + [triangle[-1:]])
+    net = recover_topology(_closed_curves([path], n_control=24))
+    np.testing.assert_array_equal(net.curve_nodes, [[0, 0]])
+    np.testing.assert_array_equal(net.node_kind, [JUNCTION])
+    assert np.linalg.norm(net.node_positions[0]) < W
+    # the seam stays a corner: the curve leaves and reaches it along two sides 60 degrees apart
+    out, back = _spline(net, 0)(0.0, nu=1), _spline(net, 0)(1.0, nu=1)
+    assert float(out @ back) / (np.linalg.norm(out) * np.linalg.norm(back)) < 0.9
 
 def test_a_hairpin_whose_ends_lie_side_by_side_is_not_closed():
     # the two ends are 2 widths apart but point the same way: no seam

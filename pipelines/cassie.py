@@ -33,12 +33,13 @@ CASSIE_TUNING = CASSIE_DEFAULT.parent / "cassie-tuning"
 #: classifier called Shape (``min_isolated_length``, ``min_spur_length``), and where one stroke
 #: ends and the next continues it is a node of CASSIE's network, not one edge drawn as two strokes
 #: (``continuation_angle`` 0: no merges at junctions of degree 2, and no continuations of facing
-#: free ends either). Measured on the CASSIE tuning sketches' neatened curves against their sketch
-#: graph (turning snapping off as well changed little).
+#: free ends either). CASSIE's curves drawn over or along each other cross at several places, each
+#: a node of its network (``max_pair_connections`` 2). Measured on the CASSIE tuning sketches'
+#: neatened curves against their sketch graph (turning snapping off as well changed little).
 NEATENED_PARAMS: dict[str, dict[str, Any]] = {
     "cluster_shape_strokes": {"eps": 1e-6},
     "recover_topology": {"reach_scale": 0.0, "min_isolated_length": 0.0, "min_spur_length": 0.0,
-                         "continuation_angle": 0.0},
+                         "continuation_angle": 0.0, "max_pair_connections": 2},
 }
 
 

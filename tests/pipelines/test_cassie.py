@@ -74,3 +74,17 @@ def test_neatened_curves_are_each_their_own_cluster():
     assert sorted(list(neat.strokes[c]) for c in range(neat.n_curves)) == [[0], [0], [1], [1]]
     grouped = _network(cassie_curve_overrides({"cluster_shape_strokes": {"eps": None}}, "neatened"), history)
     assert [0, 1] in [sorted(grouped.strokes[c]) for c in range(grouped.n_curves)]
+
+
+def test_neatened_curves_meeting_twice_get_a_junction_at_each_crossing():
+    # a rail and a shallow arc (a parabola as one cubic Bézier) crossing it at x = ±0.1 m at 17°, 15 mm below between
+    p0, p1, p2 = np.array([-0.15, 0.01875, 0.0]), np.array([0.0, -0.04875, 0.0]), np.array([0.15, 0.01875, 0.0])
+    arc = [p0, p0 + 2 / 3 * (p1 - p0), p2 + 2 / 3 * (p1 - p2), p2]
+    history = json.dumps([_line(0, [-0.2, 0.0, 0.0], [0.2, 0.0, 0.0]),
+                          {**_line(1, p0.tolist(), p2.tolist()), "curve_type": "polybezier",
+                           "ctrl_pts": [[p.tolist() for p in arc]]}]).encode()
+    neat = _network(cassie_curve_overrides({}, "neatened"), history)
+    crossings = neat.node_positions[neat.node_kind == JUNCTION]
+    np.testing.assert_allclose(np.sort(crossings[:, 0]), [-0.1, 0.1], atol=0.004)
+    once = _network(cassie_curve_overrides({"recover_topology": {"max_pair_connections": 1}}, "neatened"), history)
+    assert once.node_kind.tolist().count(JUNCTION) == 1

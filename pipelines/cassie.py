@@ -8,6 +8,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from nodes.cassie.cassie_scores import cassie_scores
 from nodes.cassie.evaluate_cassie import evaluate_cassie
 from nodes.cassie.evaluate_cassie_structure import evaluate_cassie_structure
@@ -34,9 +36,13 @@ CASSIE_TUNING = CASSIE_DEFAULT.parent / "cassie-tuning"
 #: ends and the next continues it is a node of CASSIE's network, not one edge drawn as two strokes
 #: (``continuation_angle`` 0: no merges at junctions of degree 2, and no continuations of facing
 #: free ends either). CASSIE's curves drawn over or along each other cross at several places, each
-#: a node of its network (``max_pair_connections`` 2). Measured on the CASSIE tuning sketches'
-#: neatened curves against their sketch graph (turning snapping off as well changed little).
+#: a node of its network (``max_pair_connections`` 2), and a corner inside one of its curves is no
+#: node of it (``corner_angle`` π: strokes are not cut at corners; the cut is for a hand-drawn
+#: stroke drawing two edges round their corner, which would otherwise cluster as one).
+#: Measured on the CASSIE tuning sketches' neatened curves against their sketch graph (turning
+#: snapping off as well changed little).
 NEATENED_PARAMS: dict[str, dict[str, Any]] = {
+    "preprocess_shape_strokes": {"corner_angle": float(np.pi)},
     "cluster_shape_strokes": {"eps": 1e-6},
     "recover_topology": {"reach_scale": 0.0, "min_isolated_length": 0.0, "min_spur_length": 0.0,
                          "continuation_angle": 0.0, "max_pair_connections": 2},

@@ -88,3 +88,15 @@ def test_neatened_curves_meeting_twice_get_a_junction_at_each_crossing():
     np.testing.assert_allclose(np.sort(crossings[:, 0]), [-0.1, 0.1], atol=0.004)
     once = _network(cassie_curve_overrides({"recover_topology": {"max_pair_connections": 1}}, "neatened"), history)
     assert once.node_kind.tolist().count(JUNCTION) == 1
+
+
+def test_neatened_curves_are_not_cut_at_their_corners():
+    # one curve drawn round a right-angled corner: CASSIE's network has no node there
+    corner = {**_line(0, [0.0, 0.0, 0.0], [0.2, 0.2, 0.0]),
+              "ctrl_pts": [[[0.0, 0.0, 0.0], [0.2, 0.0, 0.0]], [[0.2, 0.0, 0.0], [0.2, 0.2, 0.0]]]}
+    history = json.dumps([corner]).encode()
+    neat = _network(cassie_curve_overrides({}, "neatened"), history)
+    assert neat.n_curves == 1 and JUNCTION not in neat.node_kind.tolist()
+    # the defaults, for hand-drawn strokes: the stroke is cut into its two edges, which meet at the corner
+    drawn = _network({"import_sketch": {"cassie_curves": "neatened"}}, history)
+    assert drawn.n_curves == 2 and drawn.node_kind.tolist().count(JUNCTION) == 1

@@ -48,6 +48,7 @@ def consolidate_clusters(
     fit_quantile: float = 0.95,
     min_knot_span: float = 5.0,
     closed_loops: bool = True,
+    seam_at_stroke_start: bool = False,
 ) -> EdgeCurves:
     """One cubic B-spline per bifurcation-free part of every Shape cluster.
 
@@ -91,10 +92,10 @@ def consolidate_clusters(
     H of the path are inserted at their projection; farther ones (spurs) are dropped. The
     order is reversed when it runs against the drawing direction of the cluster's strokes
     (sum over the strokes of (last − first point) · (last − first ordered point) < 0).
-    A closed loop (see ``closed_loops``) is ordered round from the point nearest the first
-    point of its first stroke (lowest index), so its seam is where that stroke starts: the
-    tree's diameter ends, where the order would otherwise start, lie anywhere on the loop,
-    and the seam is a node of the network. Our addition.
+    With ``seam_at_stroke_start``, a closed loop (see ``closed_loops``) is ordered round from
+    the point nearest the first point of its first stroke (lowest index), so its seam is
+    where that stroke starts: the tree's diameter ends, where the order otherwise starts, lie
+    anywhere on the loop, and the seam is a node of the network. Our addition.
 
     **Fit.** A least-squares cubic B-spline (``scipy.interpolate.make_lsq_spline``) with
     ``n_control_points`` control points, the first and last ordered point weighted
@@ -166,6 +167,10 @@ def consolidate_clusters(
         its fit's parameters on the curve itself (see ``_fit``), so the curve ends at the seam
         instead of folding over it. Our addition; False: every part is ordered between its
         farthest points.
+    seam_at_stroke_start : bool, default False
+        Start a closed loop's order, and so its curve, where its first stroke starts (see
+        **Ordering**), for curves whose seams are nodes to recover (CASSIE's neatened curves);
+        False: where its tree's diameter ends.
     mls_iterations : int, default 3
         Maximum number of MLS passes (Lee: 2–5), >= 1.
     mls_tolerance : float, default 0.01
@@ -263,7 +268,7 @@ def consolidate_clusters(
         for piece, piece_strokes in zip(pieces, ids):
             ordered = order_piece(tree, piece, p, h, closed_loops=closed_loops)
             chain = p[ordered]
-            if closed_loops and _is_closed(chain, h):
+            if seam_at_stroke_start and closed_loops and _is_closed(chain, h):
                 start = int(np.argmin(np.linalg.norm(chain - points[offsets[int(np.min(piece_strokes))]], axis=1)))
                 chain = np.roll(chain, -start, axis=0)
             if np.dot(drawn, chain[-1] - chain[0]) < 0:

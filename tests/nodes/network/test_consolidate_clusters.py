@@ -364,13 +364,15 @@ def test_a_closed_loop_gives_one_curve_round_the_whole_loop():
 
 
 @pytest.mark.parametrize("seam", [1.0, 2.5, 4.0])
-def test_a_closed_loop_starts_and_ends_where_its_stroke_starts(seam):
+def test_a_closed_loop_starts_and_ends_where_its_stroke_starts_with_seam_at_stroke_start(seam):
     t = seam + np.linspace(0.0, 2 * np.pi, 800)
     loop = np.column_stack([0.25 * np.cos(t), 0.25 * np.sin(t), np.zeros_like(t)])
     strokes = make_strokes([loop])
-    curves = consolidate_clusters(strokes, make_clusters(strokes, [0]))
+    curves = consolidate_clusters(strokes, make_clusters(strokes, [0]), seam_at_stroke_start=True)
     ends = _sample(curves, 0, 2)
     assert np.linalg.norm(ends - loop[0], axis=1).max() <= W
+    assert _gap(curves, loop) < 0.5 * W
+
 
 def test_control_points_are_added_until_a_rounded_part_is_followed():
     x = np.linspace(0.0, 0.5, 1500)  # four waves of amplitude 6 widths

@@ -99,13 +99,13 @@ def seam_nodes(ends) -> frozenset[int]:
     return frozenset(a for a, b in ends if a == b and count[a] == 2)
 
 
-def closed_curves(sampled, width: np.ndarray, scale: float, angle: float) -> np.ndarray:
+def closed_curves(sampled, width: np.ndarray, scale: float, angle: float, min_length: float = 0.0) -> np.ndarray:
     """(C,) bool: the curves whose own two ends face each other (a closed curve's seam).
 
     Ends closer than ``scale × w_c``, with outward tangents antiparallel within *angle* and
     (apart) each pointing at the other within *angle*, as :func:`continuations` asks of two
     curves: the curve continues through the seam. *angle* π asks only that the ends are that
-    close.
+    close; a curve shorter than ``min_length × w_c`` is then no loop but a short stroke.
     """
     cos = np.cos(angle)
     out = np.zeros(len(width), bool)
@@ -119,7 +119,8 @@ def closed_curves(sampled, width: np.ndarray, scale: float, angle: float) -> np.
         out_start, out_end = out_start / norms[0], out_end / norms[1]
         gap = start - end
         d = float(np.linalg.norm(gap))
-        if d >= scale * float(width[c]) or float(out_start @ out_end) > -cos:
+        if d >= scale * float(width[c]) or float(out_start @ out_end) > -cos or \
+                sampled.length[c] < min_length * float(width[c]):
             continue
         if d > 0 and (float(out_end @ gap) < cos * d or float(-out_start @ gap) < cos * d):
             continue
@@ -127,18 +128,21 @@ def closed_curves(sampled, width: np.ndarray, scale: float, angle: float) -> np.
     return out
 
 
-def close_loops(closed: np.ndarray, conn_slot: np.ndarray) -> np.ndarray:
+def close_loops(closed: np.ndarray, touching: np.ndarray, conn_slot: np.ndarray) -> np.ndarray:
     """(k, 2) end-slot pairs (2c, 2c + 1) of the *closed* curves (see :func:`closed_curves`)
-    with at least one end still free (in no row of *conn_slot*).
+    whose two ends are both still free (in no row of *conn_slot*), or, for the *touching* ones
+    (ends within the connection radius of each other), at least one.
 
     A curve is never connected to itself, so a closed stroke's curve keeps two free ends at
     its seam, or one beside the junction its other end joined there; the pair joins its two
-    ends at one node (that junction, if any).
+    ends at one node (that junction, if any). Ends farther apart than the connection radius
+    with one of them at a junction are a stroke stopping short of closing, and stay apart.
     """
     c_count = len(closed)
     taken = np.zeros(2 * c_count, bool)
     taken[conn_slot[(conn_slot >= 0) & (conn_slot < 2 * c_count)]] = True
-    c = np.flatnonzero(closed & ~(taken[0::2] & taken[1::2]))
+    free = ~taken[0::2] & ~taken[1::2]
+    c = np.flatnonzero((closed & free) | (touching & ~(taken[0::2] & taken[1::2])))
     return np.stack([2 * c, 2 * c + 1], axis=1).astype(np.int64).reshape(-1, 2)
 
 

@@ -108,12 +108,13 @@ def recover_topology(
 
     **Closed curves.** A curve whose own two ends face each other by the same test (closer
     than ``continuation_scale × w``, tangents within ``seam_angle``), or lie within its own
-    connection radius ``radius_scale × w`` of each other whatever their tangents (a loop
-    drawn from a corner back to it), is closed: it has no ends but its seam, so a
+    connection radius ``radius_scale × w`` of each other whatever their tangents on a curve
+    at least 8 such radii long (a loop drawn from a corner back to it), is closed: it has no ends but its seam, so a
     connection counts as at an end (above) only within the curve's own connection radius
-    of it, not within ``endpoint_fraction`` of its length; when an end is still free the
-    two join at one node (a junction of degree 2 placed as below, or the junction the other
-    end met at the seam), so the curve starts and ends there (``curve_nodes`` row ``(n,
+    of it, not within ``endpoint_fraction`` of its length; when both ends are still free,
+    or one is and they lie within the connection radius of each other, the two join at one
+    node (a junction of degree 2 placed as below, or the junction the other end met at the
+    seam), so the curve starts and ends there (``curve_nodes`` row ``(n,
     n)``, first and last control points equal). When its ends face each other its refit
     keeps the tangent continuous through that seam (the second and second-last control
     points mirror each other about it, with at least 5 control points); a seam at a corner
@@ -382,7 +383,9 @@ def recover_topology(
     threshold = np.maximum(endpoint_fraction * sampled.length, own_radius)
     smooth_seam = closed_curves(sampled, width, continuation_scale, seam_angle) if continuation_scale > 0 and \
         seam_angle > 0 else np.zeros(c_count, bool)
-    closed = smooth_seam | (closed_curves(sampled, width, radius_scale, np.pi) if seam_angle > 0 else False)
+    touching = closed_curves(sampled, width, radius_scale, np.pi, _LOOP_RADII * radius_scale) if seam_angle > 0 \
+        else np.zeros(c_count, bool)
+    closed = smooth_seam | touching
     threshold[closed] = own_radius[closed]
     if max_pair_connections > 1:
         pairs, samples = _one_end_per_pair(pairs, samples, sampled, threshold)
@@ -424,7 +427,7 @@ def recover_topology(
         extra = continuations(sampled, width, conn_slot, continuation_scale, continuation_angle)
         conn_slot = np.concatenate([conn_slot, extra]) if len(extra) else conn_slot
     if closed.any():
-        seams = close_loops(closed, conn_slot)
+        seams = close_loops(closed, touching, conn_slot)
         conn_slot = np.concatenate([conn_slot, seams]) if len(seams) else conn_slot
     graph = sparse.csr_matrix((np.ones(len(conn_slot)), (conn_slot[:, 0], conn_slot[:, 1])), shape=(n_slots, n_slots))
     _, component = connected_components(graph, directed=False)
@@ -526,6 +529,11 @@ def recover_topology(
         width=np.array([r[4] for r in rows], np.float64),
         strokes=Ragged.from_list([r[5] for r in rows], dtype=np.int64),
     )
+
+
+#: Shortest curve, in connection radii, whose ends within that radius of each other make it a loop
+#: (a shorter one is a short stroke); as ``consolidate_clusters`` reads a loop.
+_LOOP_RADII = 8.0
 
 
 def _one_end_per_pair(pairs: np.ndarray, samples: np.ndarray, sampled, threshold: np.ndarray

@@ -309,6 +309,11 @@ def test_a_loop_drawn_from_a_corner_back_to_it_is_closed_at_that_corner():
     out, back = _spline(net, 0)(0.0, nu=1), _spline(net, 0)(1.0, nu=1)
     assert float(out @ back) / (np.linalg.norm(out) * np.linalg.norm(back)) < 0.9
 
+
+def test_a_stroke_shorter_than_its_connection_radius_is_no_loop():
+    net = recover_topology(_curves([_seg([0, 0, 0], [1.2 * W, 0, 0])]), min_isolated_length=0.0)
+    assert net.n_curves == 1 and np.all(net.node_kind == FREE_END) and len(net.node_kind) == 2
+
 def test_a_hairpin_whose_ends_lie_side_by_side_is_not_closed():
     # the two ends are 2 widths apart but point the same way: no seam
     t = np.linspace(0.0, np.pi, 100)

@@ -39,7 +39,8 @@ CASSIE_TUNING = CASSIE_DEFAULT.parent / "cassie-tuning"
 #: a node of its network (``max_pair_connections`` 2), and a corner inside one of its curves is no
 #: node of it (``corner_angle`` π: strokes are not cut at corners; the cut is for a hand-drawn
 #: stroke drawing two edges round their corner, which would otherwise cluster as one), and a
-#: closed curve's seam is a node of it, where its stroke starts and ends (``seam_at_stroke_start``).
+#: closed curve's seam is a node of it, where its stroke starts and ends (``seam_at_stroke_start``,
+#: ``seam_ends_only``).
 #: Measured on the CASSIE tuning sketches' neatened curves against their sketch graph (turning
 #: snapping off as well changed little).
 NEATENED_PARAMS: dict[str, dict[str, Any]] = {
@@ -47,7 +48,8 @@ NEATENED_PARAMS: dict[str, dict[str, Any]] = {
     "cluster_shape_strokes": {"eps": 1e-6},
     "consolidate_clusters": {"seam_at_stroke_start": True},
     "recover_topology": {"reach_scale": 0.0, "min_isolated_length": 0.0, "min_spur_length": 0.0,
-                         "continuation_angle": 0.0, "max_pair_connections": 2},
+                         "continuation_angle": 0.0, "max_pair_connections": 2,
+                         "seam_ends_only": True},
 }
 
 

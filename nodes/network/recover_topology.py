@@ -45,6 +45,7 @@ def recover_topology(
     continuation_scale: float = 4.0,
     continuation_angle: float = np.pi / 6,
     seam_angle: float = np.pi / 6,
+    seam_ends_only: bool = False,
     snap_scale: float = 4.0,
     snap_angle: float = np.pi / 4,
     reach_scale: float = 4.0,
@@ -109,18 +110,19 @@ def recover_topology(
     **Closed curves.** A curve whose own two ends face each other by the same test (closer
     than ``continuation_scale × w``, tangents within ``seam_angle``), or lie within its own
     connection radius ``radius_scale × w`` of each other whatever their tangents on a curve
-    at least 8 such radii long (a loop drawn from a corner back to it), is closed: it has no ends but its seam, so a
-    connection counts as at an end (above) only within the curve's own connection radius
-    of it, not within ``endpoint_fraction`` of its length; when both ends are still free,
-    or one is and they lie within the connection radius of each other, the two join at one
-    node (a junction of degree 2 placed as below, or the junction the other end met at the
-    seam), so the curve starts and ends there (``curve_nodes`` row ``(n,
-    n)``, first and last control points equal). When its ends face each other its refit
-    keeps the tangent continuous through that seam (the second and second-last control
-    points mirror each other about it, with at least 5 control points); a seam at a corner
-    stays a corner. Our addition: a curve is never connected to itself, and a closed stroke
-    (a rim, a circle) would otherwise keep two free ends at its seam, or lose the seam to a
-    curve crossing it a few centimetres away. ``seam_angle`` 0 closes no curve.
+    at least 8 such radii long (a loop drawn from a corner back to it), is closed. It has no
+    ends but its seam: with ``seam_ends_only`` a connection counts as at its end (above) only
+    within its own connection radius of it, not within ``endpoint_fraction`` of its length
+    (a curve crossing it a few centimetres from its seam splits it there instead of taking
+    its seam). When both ends are still free, or one is and they lie within the connection
+    radius of each other, the two join at one node (a junction of degree 2 placed as below,
+    or the junction the other end met at the seam), so the curve starts and ends there
+    (``curve_nodes`` row ``(n, n)``, first and last control points equal). When its ends face
+    each other its refit keeps the tangent continuous through that seam (the second and
+    second-last control points mirror each other about it, with at least 5 control points);
+    a seam at a corner stays a corner. Our addition: a curve is never connected to itself,
+    and a closed stroke (a rim, a circle) would otherwise keep two free ends at its seam.
+    ``seam_angle`` 0 closes no curve.
 
     **Junctions.** Constrained ends and split points are nodes of the "must meet" graph
     (one edge per connection); each connected component is one junction. Its point
@@ -249,6 +251,10 @@ def recover_topology(
     seam_angle : float, default π / 6
         Largest turn at a closed curve's seam (see **Closed curves**), radians in [0, π / 2]
         (0: no curve is closed).
+    seam_ends_only : bool, default False
+        A closed curve's ends are its seam only, within its own connection radius (see
+        **Closed curves**), for networks whose seams are nodes (CASSIE's neatened curves);
+        False: within ``endpoint_fraction`` of its length, like any curve's.
     snap_scale : float, default 4.0
         A free end joins the nearest junction within this × its width that it points at
         (see **Snapping**), >= 0 (0: never).
@@ -370,6 +376,7 @@ def recover_topology(
                 n_control_points=n_control_points, regularization=regularization, min_isolated_length=0.0,
                 min_spur_length=0.0,
                 continuation_scale=continuation_scale, continuation_angle=continuation_angle, seam_angle=seam_angle,
+                seam_ends_only=seam_ends_only,
                 snap_scale=snap_scale, snap_angle=snap_angle, reach_scale=reach_scale, reach_angle=reach_angle,
                 reach_parallel=reach_parallel, corner_hook_length=corner_hook_length,
                 split_merge_scale=split_merge_scale, junction_loop_scale=junction_loop_scale,
@@ -386,7 +393,8 @@ def recover_topology(
     touching = closed_curves(sampled, width, radius_scale, np.pi, _LOOP_RADII * radius_scale) if seam_angle > 0 \
         else np.zeros(c_count, bool)
     closed = smooth_seam | touching
-    threshold[closed] = own_radius[closed]
+    if seam_ends_only:
+        threshold[closed] = own_radius[closed]
     if max_pair_connections > 1:
         pairs, samples = _one_end_per_pair(pairs, samples, sampled, threshold)
     if reach_scale > radius_scale and reach_angle > 0 and c_count > 1:

@@ -270,15 +270,19 @@ def _circle_crossed_near_its_seam() -> EdgeCurves:
                                         width=(3,)))
 
 
-def test_a_closed_curve_crossed_near_its_seam_keeps_its_seam():
-    net = recover_topology(_circle_crossed_near_its_seam(), continuation_angle=0.0)
+def test_a_closed_curve_crossed_near_its_seam_keeps_its_seam_with_seam_ends_only():
+    net = recover_topology(_circle_crossed_near_its_seam(), continuation_angle=0.0, seam_ends_only=True)
     assert net.n_curves == 4 and sorted(_degree(net).tolist()) == [1, 1, 2, 4]
     seam = net.node_positions[_degree(net) == 2][0]
     assert np.linalg.norm(seam - [0.1, 0, 0]) < W
     _assert_ends_on_nodes(net)
-    # by default the pieces merge through the smooth seam: the circle runs from the crossing round to it
-    merged = recover_topology(_circle_crossed_near_its_seam())
+    # with merges the pieces merge through the smooth seam: the circle runs from the crossing round to it
+    merged = recover_topology(_circle_crossed_near_its_seam(), seam_ends_only=True)
     assert sorted(_degree(merged).tolist()) == [1, 1, 4] and np.sum(merged.node_kind == FREE_END) == 2
+    # by default the crossing, within endpoint_fraction of the circle's length, takes the seam: the circle
+    # runs from the crossing round to it
+    taken = recover_topology(_circle_crossed_near_its_seam(), continuation_angle=0.0)
+    assert sorted(_degree(taken).tolist()) == [1, 1, 4] and np.sum(taken.node_kind == FREE_END) == 2
 
 
 

@@ -35,7 +35,9 @@ CASSIE_TUNING = CASSIE_DEFAULT.parent / "cassie-tuning"
 #: classifier called Shape (``min_isolated_length``, ``min_spur_length``), and where one stroke
 #: ends and the next continues it is a node of CASSIE's network, not one edge drawn as two strokes
 #: (``continuation_angle`` 0: no merges at junctions of degree 2, and no continuations of facing
-#: free ends either). CASSIE's curves drawn over or along each other cross at several places, each
+#: free ends either), and where it joined two curves they touch, so an end 3 mm or more from a curve
+#: is no junction either (``radius_scale`` 0.75 of the 4 mm width, for 1.5 widths of hand-drawn
+#: strokes' imprecision). CASSIE's curves drawn over or along each other cross at several places, each
 #: a node of its network (``max_pair_connections`` 2), and a corner inside one of its curves is no
 #: node of it (``corner_angle`` π: strokes are not cut at corners; the cut is for a hand-drawn
 #: stroke drawing two edges round their corner, which would otherwise cluster as one), and a
@@ -49,7 +51,7 @@ NEATENED_PARAMS: dict[str, dict[str, Any]] = {
     "consolidate_clusters": {"seam_at_stroke_start": True},
     "recover_topology": {"reach_scale": 0.0, "min_isolated_length": 0.0, "min_spur_length": 0.0,
                          "continuation_angle": 0.0, "max_pair_connections": 2,
-                         "seam_ends_only": True},
+                         "seam_ends_only": True, "radius_scale": 0.75},
 }
 
 

@@ -100,3 +100,13 @@ def test_neatened_curves_are_not_cut_at_their_corners():
     # the defaults, for hand-drawn strokes: the stroke is cut into its two edges, which meet at the corner
     drawn = _network({"import_sketch": {"cassie_curves": "neatened"}}, history)
     assert drawn.n_curves == 2 and drawn.node_kind.tolist().count(JUNCTION) == 1
+
+
+def test_neatened_curves_meet_only_where_they_touch():
+    # a post ending 4.5 mm short of a rail: within the 1.5 widths (6 mm) of hand-drawn strokes, not of exact curves
+    history = json.dumps([_line(0, [0.0, 0.0, 0.0], [0.3, 0.0, 0.0]),
+                          _line(1, [0.15, 0.0045, 0.0], [0.15, 0.2, 0.0])]).encode()
+    neat = _network(cassie_curve_overrides({}, "neatened"), history)
+    assert JUNCTION not in neat.node_kind.tolist()
+    wide = _network(cassie_curve_overrides({"recover_topology": {"radius_scale": 1.5}}, "neatened"), history)
+    assert wide.node_kind.tolist().count(JUNCTION) == 1

@@ -31,7 +31,8 @@ CASSIE_TUNING = CASSIE_DEFAULT.parent / "cassie-tuning"
 #: group strokes drawn over or on from each other into one edge. They are exact, each stroke once,
 #: and CASSIE joined them where the person meant a junction, so some of our additions for
 #: hand-drawn strokes do not apply either: a free end stopping a few widths short of a curve is no
-#: junction CASSIE missed (``reach_scale``), no curve is a Scribble's zig-zag or a tick the
+#: junction CASSIE missed (``reach_scale``), nor is one stopping short of a junction
+#: (``snap_scale``), no curve is a Scribble's zig-zag or a tick the
 #: classifier called Shape (``min_isolated_length``, ``min_spur_length``), and where one stroke
 #: ends and the next continues it is a node of CASSIE's network, not one edge drawn as two strokes
 #: (``continuation_angle`` 0: no merges at junctions of degree 2, and no continuations of facing
@@ -43,15 +44,14 @@ CASSIE_TUNING = CASSIE_DEFAULT.parent / "cassie-tuning"
 #: stroke drawing two edges round their corner, which would otherwise cluster as one), and a
 #: closed curve's seam is a node of it, where its stroke starts and ends (``seam_at_stroke_start``,
 #: ``seam_ends_only``).
-#: Measured on the CASSIE tuning sketches' neatened curves against their sketch graph (turning
-#: snapping off as well changed little).
+#: Measured on the CASSIE tuning sketches' neatened curves against their sketch graph.
 NEATENED_PARAMS: dict[str, dict[str, Any]] = {
     "preprocess_shape_strokes": {"corner_angle": float(np.pi)},
     "cluster_shape_strokes": {"eps": 1e-6},
     "consolidate_clusters": {"seam_at_stroke_start": True},
     "recover_topology": {"reach_scale": 0.0, "min_isolated_length": 0.0, "min_spur_length": 0.0,
                          "continuation_angle": 0.0, "max_pair_connections": 2,
-                         "seam_ends_only": True, "radius_scale": 0.75},
+                         "seam_ends_only": True, "radius_scale": 0.75, "snap_scale": 0.0},
 }
 
 

@@ -110,3 +110,13 @@ def test_neatened_curves_meet_only_where_they_touch():
     assert JUNCTION not in neat.node_kind.tolist()
     wide = _network(cassie_curve_overrides({"recover_topology": {"radius_scale": 1.5}}, "neatened"), history)
     assert wide.node_kind.tolist().count(JUNCTION) == 1
+
+
+def test_neatened_curves_stopping_short_of_a_corner_stay_free():
+    # two rails meeting at a corner and a third curve pointing at it, ending 1 cm short
+    history = json.dumps([_line(0, [0.0, 0.0, 0.0], [0.3, 0.0, 0.0]), _line(1, [0.0, 0.0, 0.0], [0.0, 0.3, 0.0]),
+                          _line(2, [-0.2, -0.2, 0.0], [-0.007, -0.007, 0.0])]).encode()
+    neat = _network(cassie_curve_overrides({}, "neatened"), history)
+    assert sorted(np.bincount(neat.curve_nodes.ravel()).tolist()) == [1, 1, 1, 1, 2]
+    snapped = _network(cassie_curve_overrides({"recover_topology": {"snap_scale": 4.0}}, "neatened"), history)
+    assert sorted(np.bincount(snapped.curve_nodes.ravel()).tolist()) == [1, 1, 1, 3]

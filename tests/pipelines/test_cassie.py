@@ -74,3 +74,49 @@ def test_neatened_curves_are_each_their_own_cluster():
     assert sorted(list(neat.strokes[c]) for c in range(neat.n_curves)) == [[0], [0], [1], [1]]
     grouped = _network(cassie_curve_overrides({"cluster_shape_strokes": {"eps": None}}, "neatened"), history)
     assert [0, 1] in [sorted(grouped.strokes[c]) for c in range(grouped.n_curves)]
+
+
+def test_neatened_curves_meeting_twice_get_a_junction_at_each_crossing():
+    # a rail and a shallow arc (a parabola as one cubic Bézier) crossing it at x = ±0.1 m at 17°, 15 mm below between
+    p0, p1, p2 = np.array([-0.15, 0.01875, 0.0]), np.array([0.0, -0.04875, 0.0]), np.array([0.15, 0.01875, 0.0])
+    arc = [p0, p0 + 2 / 3 * (p1 - p0), p2 + 2 / 3 * (p1 - p2), p2]
+    history = json.dumps([_line(0, [-0.2, 0.0, 0.0], [0.2, 0.0, 0.0]),
+                          {**_line(1, p0.tolist(), p2.tolist()), "curve_type": "polybezier",
+                           "ctrl_pts": [[p.tolist() for p in arc]]}]).encode()
+    neat = _network(cassie_curve_overrides({}, "neatened"), history)
+    crossings = neat.node_positions[neat.node_kind == JUNCTION]
+    np.testing.assert_allclose(np.sort(crossings[:, 0]), [-0.1, 0.1], atol=0.004)
+    once = _network(cassie_curve_overrides({"recover_topology": {"max_pair_connections": 1}}, "neatened"), history)
+    assert once.node_kind.tolist().count(JUNCTION) == 1
+
+
+def test_neatened_curves_are_not_cut_at_their_corners():
+    # one curve drawn round a right-angled corner: CASSIE's network has no node there
+    corner = {**_line(0, [0.0, 0.0, 0.0], [0.2, 0.2, 0.0]),
+              "ctrl_pts": [[[0.0, 0.0, 0.0], [0.2, 0.0, 0.0]], [[0.2, 0.0, 0.0], [0.2, 0.2, 0.0]]]}
+    history = json.dumps([corner]).encode()
+    neat = _network(cassie_curve_overrides({}, "neatened"), history)
+    assert neat.n_curves == 1 and JUNCTION not in neat.node_kind.tolist()
+    # the defaults, for hand-drawn strokes: the stroke is cut into its two edges, which meet at the corner
+    drawn = _network({"import_sketch": {"cassie_curves": "neatened"}}, history)
+    assert drawn.n_curves == 2 and drawn.node_kind.tolist().count(JUNCTION) == 1
+
+
+def test_neatened_curves_meet_only_where_they_touch():
+    # a post ending 4.5 mm short of a rail: within the 1.5 widths (6 mm) of hand-drawn strokes, not of exact curves
+    history = json.dumps([_line(0, [0.0, 0.0, 0.0], [0.3, 0.0, 0.0]),
+                          _line(1, [0.15, 0.0045, 0.0], [0.15, 0.2, 0.0])]).encode()
+    neat = _network(cassie_curve_overrides({}, "neatened"), history)
+    assert JUNCTION not in neat.node_kind.tolist()
+    wide = _network(cassie_curve_overrides({"recover_topology": {"radius_scale": 1.5}}, "neatened"), history)
+    assert wide.node_kind.tolist().count(JUNCTION) == 1
+
+
+def test_neatened_curves_stopping_short_of_a_corner_stay_free():
+    # two rails meeting at a corner and a third curve pointing at it, ending 1 cm short
+    history = json.dumps([_line(0, [0.0, 0.0, 0.0], [0.3, 0.0, 0.0]), _line(1, [0.0, 0.0, 0.0], [0.0, 0.3, 0.0]),
+                          _line(2, [-0.2, -0.2, 0.0], [-0.007, -0.007, 0.0])]).encode()
+    neat = _network(cassie_curve_overrides({}, "neatened"), history)
+    assert sorted(np.bincount(neat.curve_nodes.ravel()).tolist()) == [1, 1, 1, 1, 2]
+    snapped = _network(cassie_curve_overrides({"recover_topology": {"snap_scale": 4.0}}, "neatened"), history)
+    assert sorted(np.bincount(snapped.curve_nodes.ravel()).tolist()) == [1, 1, 1, 3]

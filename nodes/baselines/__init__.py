@@ -2,6 +2,7 @@
 
 The evaluation compares our patches with surfaces reconstructed from the sketch's point cloud
 (paper, "Comparison Against Point Cloud Surfacing"): ``stroke_point_cloud`` →
-``StrokePointCloud``; ``poisson_surface`` (screened Poisson, depth 8, density-cropped),
-``ball_pivoting_surface`` and ``alpha_shape_surface`` → ``BaselineSurface``.
+``StrokePointCloud`` (bounded, thinned evenly in space by ``grid_thinning``);
+``poisson_surface`` (screened Poisson, depth 8, density-cropped), ``ball_pivoting_surface`` and
+``alpha_shape_surface`` → ``BaselineSurface``.
 """

@@ -7,7 +7,9 @@ evenly by arc length, every ``spacing`` × its inkWidth: recorded vertices are s
 pen's speed (dense where it slowed down), which would weight slow strokes in every method;
 the ink's width is not sampled (a ribbon lies in its canvas, so across the stroke it adds
 points of the same surface, and a sweep's square adds a tube round the stroke that no method
-should read as surface).
+should read as surface). The cloud is bounded (``max_points``): a larger one is thinned evenly
+in space, one point per cube of a grid, so that the baselines' cost is bounded whatever the
+sketch and the spacing they derive their radii and α from is that of an even cloud.
 """
 from __future__ import annotations
 
@@ -17,6 +19,8 @@ import numpy as np
 
 from nodes.sketch.model import Sketch
 from nodes.tolerance import ZERO_LENGTH
+
+from .grid_thinning import thinned_on_grid
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,7 +51,7 @@ class StrokePointCloud:
         return len(self.points)
 
 
-def stroke_point_cloud(sketch: Sketch, *, spacing: float = 0.5, max_points: int = 50000) -> StrokePointCloud:
+def stroke_point_cloud(sketch: Sketch, *, spacing: float = 0.5, max_points: int = 15000) -> StrokePointCloud:
     """Resample every stroke evenly along its polyline into one point cloud.
 
     A stroke of polyline length L and inkWidth w gets ``ceil(L / (spacing · w)) + 1`` points
@@ -68,10 +72,13 @@ def stroke_point_cloud(sketch: Sketch, *, spacing: float = 0.5, max_points: int 
         Our choice: 0.5 (the resampling step of the Shape strokes, 1 cm at 2 cm ink): denser
         than a stroke's width, so a single stroke is a continuous line of points.
     max_points : int
-        A larger cloud is thinned to this many points, evenly by index (every k-th point,
-        so each stroke keeps its share), >= 4. Our choice: open3d's alpha shape (a Delaunay
-        tetrahedralisation) ran for more than 15 minutes on the 256,000-point cloud of the densest
-        simulated sketch (P09_02, 160 Scribbles); 50,000 points keep 1–3 cm spacing on it.
+        Most points of the cloud, >= 4: a larger one is thinned evenly in space
+        (:func:`~nodes.baselines.grid_thinning.thinned_on_grid`: one point per occupied cube
+        of the finest grid found that leaves at most this many), so overlapping strokes
+        (dense Scribble fills, over-sketched Shape strokes) lose points and a lone stroke
+        keeps its own. Our
+        choice: 15,000, the bound under which every baseline stays within a few seconds on
+        a sketch.
 
     Returns
     -------
@@ -105,7 +112,7 @@ def stroke_point_cloud(sketch: Sketch, *, spacing: float = 0.5, max_points: int 
     cloud = np.concatenate(points)
     normal = None if normals is None else np.concatenate(interpolated)
     if len(cloud) > max_points:
-        keep = np.linspace(0, len(cloud) - 1, max_points).round().astype(np.int64)
+        keep = thinned_on_grid(cloud, max_points=int(max_points))
         cloud, normal = cloud[keep], None if normal is None else normal[keep]
     return StrokePointCloud(cloud, normal)
 

@@ -112,13 +112,28 @@ def test_invalid_cloud(points, normals, match):
         StrokePointCloud(points, normals)
 
 
-def test_a_large_cloud_is_thinned_evenly_to_max_points():
-    sketch = make_sketch([line([0, 0, 0], [1, 0, 0], 7), line([0, 1, 0], [1, 1, 0], 7)], widths=[0.02, 0.02])
+def test_a_large_cloud_is_thinned_evenly_in_space_to_max_points():
+    # Twenty strokes drawn over one 1 m line and one stroke alone on a parallel line: thinned
+    # by index the lone stroke would keep 1/21 of the points; thinned in space, half.
+    over = [line([0, 0, 0], [1, 0, 0], 7) for _ in range(20)]
+    sketch = make_sketch([*over, line([0, 1, 0], [1, 1, 0], 7)], widths=[0.02] * 21)
     full = stroke_point_cloud(sketch)
-    thin = stroke_point_cloud(sketch, max_points=50)
-    assert full.n_points == 202 and thin.n_points == 50 and thin.normals.shape == (50, 3)
-    assert np.sum(thin.points[:, 1] == 0.0) == 25  # each stroke keeps its share
-    np.testing.assert_array_equal(thin.points[[0, -1]], full.points[[0, -1]])
+    thin = stroke_point_cloud(sketch, max_points=60)
+    assert full.n_points == 21 * 101 and thin.normals.shape == (thin.n_points, 3)
+    alone = int(np.sum(thin.points[:, 1] == 1.0))
+    assert thin.n_points <= 60 and alone == thin.n_points - alone >= 25
+    # Kept points are points of the cloud with their normals, in stroke order.
+    index = {p.tobytes(): i for i, p in reversed(list(enumerate(full.points)))}
+    kept = np.array([index[p.tobytes()] for p in thin.points])
+    assert np.all(np.diff(kept) > 0)
+    np.testing.assert_array_equal(thin.normals, full.normals[kept])
+
+
+def test_the_default_bound_applies_and_repeats_byte_for_byte():
+    sketch = make_sketch([line([0, 0.1 * k, 0], [1, 0.1 * k, 0], 7) for k in range(20)], widths=[0.002] * 20)
+    a, b = stroke_point_cloud(sketch), stroke_point_cloud(sketch)  # 20 × 1001 points before thinning
+    assert 13500 <= a.n_points <= 15000
+    assert a.points.tobytes() == b.points.tobytes() and a.normals.tobytes() == b.normals.tobytes()
 
 
 @pytest.mark.parametrize("max_points", [3, 2.5, True])

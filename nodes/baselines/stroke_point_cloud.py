@@ -76,9 +76,11 @@ def stroke_point_cloud(sketch: Sketch, *, spacing: float = 0.5, max_points: int 
         (:func:`~nodes.baselines.grid_thinning.thinned_on_grid`: one point per occupied cube
         of the finest grid found that leaves at most this many), so overlapping strokes
         (dense Scribble fills, over-sketched Shape strokes) lose points and a lone stroke
-        keeps its own. Our
-        choice: 15,000, the bound under which every baseline stays within a few seconds on
-        a sketch.
+        keeps its own. Our choice: 15,000. The baselines' cost grows with the points (the
+        alpha shape's Delaunay tetrahedralisation, Poisson's octree samples) and Poisson's
+        accuracy falls with too few: on the simulated dataset, 10,000 lowered Poisson's
+        F-score and 20,000 made the slowest Poisson and alpha-shape executions markedly
+        slower for little gain.
 
     Returns
     -------

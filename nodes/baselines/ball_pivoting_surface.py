@@ -24,9 +24,9 @@ from scipy.spatial import cKDTree
 
 from .baseline_surface import (
     BaselineSurface,
-    _check_normal_parameters,
+    check_normal_parameters,
     checked_cloud,
-    _open3d_cloud,
+    open3d_cloud,
     surface_from_arrays,
 )
 from .stroke_point_cloud import StrokePointCloud
@@ -72,7 +72,7 @@ def ball_pivoting_surface(
             or np.any(np.diff(values) <= 0):
         raise ValueError(f"expected radii as a non-empty tuple of positive, finite, strictly increasing "
                          f"numbers, got {radii!r}")
-    _check_normal_parameters(normals, knn)
+    check_normal_parameters(normals, knn)
     n = checked_cloud(cloud, "ball_pivoting_surface")
     points = np.asarray(cloud.points, np.float64)
     gap, _ = cKDTree(points).query(points, k=2)
@@ -85,7 +85,7 @@ def ball_pivoting_surface(
     import open3d as o3d  # imported here: it takes ~0.8 s, which every CLI start would pay
 
     with o3d.utility.VerbosityContextManager(o3d.utility.VerbosityLevel.Error):
-        pcd, normal_note = _open3d_cloud(cloud, normals, knn)
+        pcd, normal_note = open3d_cloud(cloud, normals, knn)
         mesh = o3d.geometry.TriangleMesh.create_from_point_cloud_ball_pivoting(
             pcd, o3d.utility.DoubleVector(absolute.tolist()))
     triangles = np.asarray(mesh.triangles, np.int64)

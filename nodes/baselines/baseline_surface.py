@@ -74,14 +74,14 @@ def checked_cloud(cloud: StrokePointCloud, method: str) -> int:
     return n
 
 
-def _check_normal_parameters(normals: str, knn: int) -> None:
+def check_normal_parameters(normals: str, knn: int) -> None:
     if normals not in NORMAL_SOURCES:
         raise ValueError(f"expected normals in {NORMAL_SOURCES}, got {normals!r}")
     if isinstance(knn, bool) or not isinstance(knn, (int, np.integer)) or knn < 3:
         raise ValueError(f"expected an integer knn >= 3, got {knn!r}")
 
 
-def _open3d_cloud(cloud: StrokePointCloud, normals: str, knn: int) -> tuple[Any, str]:
+def open3d_cloud(cloud: StrokePointCloud, normals: str, knn: int) -> tuple[Any, str]:
     """(open3d PointCloud with normals, a note saying where they came from).
 
     ``normals="canvas"`` uses the cloud's canvas normals as they are (their sign is the

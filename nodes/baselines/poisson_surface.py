@@ -8,7 +8,7 @@ their defaults (scale 1.1, 1.5 samples per node, point weight 2, no linear fit).
 * **Normals** — the canvas normals the sketch records, as the paper had them: each is the
   normal of the canvas the stroke was drawn on, with that canvas's sign, so two walls of a
   box may face the same way. Without canvas normals (or with ``normals="estimated"``) they
-  are estimated and oriented (see :func:`nodes.baselines.baseline_surface._open3d_cloud`).
+  are estimated and oriented (see :func:`nodes.baselines.baseline_surface.open3d_cloud`).
 * **Crop** — Poisson returns a closed surface, also where there are no points; each vertex's
   density is the octree depth (sample support) behind it, and vertices whose density is
   below the ``density_quantile`` quantile of all densities are removed with their
@@ -25,9 +25,9 @@ import numpy as np
 
 from .baseline_surface import (
     BaselineSurface,
-    _check_normal_parameters,
+    check_normal_parameters,
     checked_cloud,
-    _open3d_cloud,
+    open3d_cloud,
     surface_from_arrays,
 )
 from .stroke_point_cloud import StrokePointCloud
@@ -74,13 +74,13 @@ def poisson_surface(
     if isinstance(density_quantile, bool) or not isinstance(density_quantile, (int, float, np.integer, np.floating)) \
             or not 0 <= density_quantile < 1:
         raise ValueError(f"expected density_quantile in [0, 1), got {density_quantile!r}")
-    _check_normal_parameters(normals, knn)
+    check_normal_parameters(normals, knn)
     n = checked_cloud(cloud, "poisson_surface")
 
     import open3d as o3d  # imported here: it takes ~0.8 s, which every CLI start would pay
 
     with o3d.utility.VerbosityContextManager(o3d.utility.VerbosityLevel.Error):
-        pcd, normal_note = _open3d_cloud(cloud, normals, knn)
+        pcd, normal_note = open3d_cloud(cloud, normals, knn)
         mesh, density = o3d.geometry.TriangleMesh.create_from_point_cloud_poisson(pcd, depth=int(depth), n_threads=1)
     vertices = np.asarray(mesh.vertices, np.float64)
     triangles = np.asarray(mesh.triangles, np.int64)

@@ -6,9 +6,9 @@ import pytest
 
 from nodes.baselines.baseline_surface import (
     BaselineSurface,
-    _check_normal_parameters,
+    check_normal_parameters,
     checked_cloud,
-    _open3d_cloud,
+    open3d_cloud,
     surface_from_arrays,
 )
 from nodes.baselines.stroke_point_cloud import StrokePointCloud
@@ -56,13 +56,13 @@ def test_clouds_no_method_can_start_from(points, match):
 ])
 def test_invalid_normal_parameters(normals, knn, match):
     with pytest.raises(ValueError, match=match):
-        _check_normal_parameters(normals, knn)
+        check_normal_parameters(normals, knn)
 
 
 def test_canvas_normals_are_used_as_given():
     cloud = sphere_cloud(200)
     flipped = StrokePointCloud(cloud.points, -cloud.normals)
-    pcd, note = _open3d_cloud(flipped, "canvas", 30)
+    pcd, note = open3d_cloud(flipped, "canvas", 30)
     np.testing.assert_array_equal(np.asarray(pcd.normals), -cloud.normals)
     assert note == "normals: canvas"
 
@@ -71,7 +71,7 @@ def test_canvas_normals_are_used_as_given():
 def test_estimated_normals_are_consistently_oriented(normals):
     # Asked for, or the fallback of "canvas" when the cloud has no normals.
     cloud = sphere_cloud(1000, normals=normals)
-    pcd, note = _open3d_cloud(cloud, "estimated" if normals else "canvas", 30)
+    pcd, note = open3d_cloud(cloud, "estimated" if normals else "canvas", 30)
     dot = np.einsum("ij,ij->i", np.asarray(pcd.normals), cloud.points)
     assert np.all(np.abs(dot) > 0.9)  # PCA normals of a sphere are radial …
     assert np.all(dot > 0) or np.all(dot < 0)  # … and all on one side
@@ -79,6 +79,6 @@ def test_estimated_normals_are_consistently_oriented(normals):
 
 
 def test_a_flat_cloud_gets_normals_on_one_side_of_its_plane():
-    pcd, note = _open3d_cloud(flat_cloud(), "estimated", 30)
+    pcd, note = open3d_cloud(flat_cloud(), "estimated", 30)
     np.testing.assert_allclose(np.asarray(pcd.normals), np.tile([0.0, 0.0, 1.0], (400, 1)), atol=1e-9)
     assert "least-variance axis" in note

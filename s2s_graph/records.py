@@ -165,11 +165,6 @@ def record_failure_lines(record: Mapping[str, Any]) -> list[str]:
     return RunRecord.of(record).failure_lines()
 
 
-def output_hash(record: Mapping[str, Any], item: str, name: str) -> str | None:
-    """Content hash of output *name* of *item* in run *record* (None when the run did not make it)."""
-    return RunRecord.of(record).output(item, name)
-
-
 def previous_executions(records: Iterable[Mapping[str, Any]]) -> dict[tuple[str, str], dict[str, Any]]:
     """Latest recorded execution per (item, node), from records given newest first."""
     latest: dict[tuple[str, str], dict[str, Any]] = {}

@@ -149,7 +149,9 @@ def bench_classifier(args: argparse.Namespace) -> dict[str, Any]:
         warm = run(dataset_job(), store, overrides, scheduler=scheduler, progress=False)
         warm_s = time.perf_counter() - t
         typed = RunRecord.of(record)
-        seconds = {e.node: e.seconds for e in typed.of_item("*")}
+        seconds: dict[str, float] = {}
+        for e in typed.of_item("*"):  # a fanned-out node's elements summed
+            seconds[e.node] = seconds.get(e.node, 0.0) + e.seconds
         sketches = {item: store.load(h) for item, h in typed.outputs("sketch").items()}
         classifier = stored_artifact(store, record, "*", "classifier")
         scores = stored_artifact(store, record, "*", "classification_scores")

@@ -17,10 +17,14 @@ from nodes.baselines.baseline_scores import baseline_scores
 from nodes.baselines.evaluate_baseline import evaluate_baseline
 from nodes.baselines.poisson_surface import poisson_surface
 from nodes.baselines.stroke_point_cloud import stroke_point_cloud
-from nodes.classify.ablation_study import ablation_study
+from nodes.classify.ablation_configuration import ablation_configuration
+from nodes.classify.ablation_configurations import ablation_configurations
+from nodes.classify.ablation_table import ablation_table
+from nodes.classify.assemble_classifier import assemble_classifier
 from nodes.classify.classification_scores import classification_scores
+from nodes.classify.classifier_fits import classifier_fits
 from nodes.classify.feature_significance import feature_significance
-from nodes.classify.train_classifier import train_classifier
+from nodes.classify.fit_stroke_model import fit_stroke_model
 from nodes.classify.training_set import training_set
 from nodes.dataset.dataset_table import dataset_table
 from nodes.dataset.sketch_counts import sketch_counts
@@ -81,8 +85,13 @@ def dataset_pipeline() -> Pipeline:
             node(feature_significance, inputs="features", outputs="relevance", fan_in=True),
             *method_nodes(),  # (i)-(iv): stroke types, curve network, face cycles, patches (pipelines/stages.py)
             node(training_set, inputs="features", outputs="training_set", fan_in=True),
-            node(ablation_study, inputs=["training_set", "relevance"], outputs="ablation"),
-            node(train_classifier, inputs=["training_set", "relevance"], outputs="classifier"),
+            # the grid searches, one execution per configuration / fitted model, so both cores work
+            node(ablation_configuration, inputs=["training_set", "relevance"], outputs="ablation_results",
+                 name="ablation_study", fan_out=ablation_configurations),
+            node(ablation_table, inputs=["training_set", "relevance", "ablation_results"], outputs="ablation"),
+            node(fit_stroke_model, inputs=["training_set", "relevance"], outputs="fitted_models",
+                 name="train_classifier", fan_out=classifier_fits),
+            node(assemble_classifier, inputs=["training_set", "fitted_models"], outputs="classifier"),
             node(classification_scores, inputs=["stroke_types", "features"], outputs="classification_scores",
                  fan_in=True),
             node(evaluate_network, inputs=["curve_network", "shape_clusters", "shape_strokes", "sketch"], outputs="network_evaluation"),

@@ -27,17 +27,20 @@ PAPER_STAGES: dict[str, tuple[str, ...]] = {
 
 def compute_seconds(store: Store, record: RunRecord,
                     nodes: Iterable[str] | None = None) -> dict[tuple[str, str], float]:
-    """``{(item, node): seconds}`` of the successful executions (of *nodes*, default all), as computed."""
+    """``{(item, node): seconds}`` of the successful executions (of *nodes*, default all), as computed
+    (a fanned-out node's elements summed)."""
     wanted = set(nodes) if nodes is not None else None
     seconds: dict[tuple[str, str], float] = {}
     for e in record.executions:
         if wanted is not None and e.node not in wanted:
             continue
         if e.status == "computed":
-            seconds[e.item, e.node] = e.seconds
+            spent = e.seconds
         elif e.status in ("cached", "cutoff") and e.key:
-            key = store.get_key(e.key) or {}
-            seconds[e.item, e.node] = float(key.get("seconds") or 0.0)
+            spent = float((store.get_key(e.key) or {}).get("seconds") or 0.0)
+        else:
+            continue
+        seconds[e.item, e.node] = seconds.get((e.item, e.node), 0.0) + spent
     return seconds
 
 

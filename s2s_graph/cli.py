@@ -145,6 +145,7 @@ def cmd_nodes(args: argparse.Namespace) -> int:
             "inputs": list(n.inputs) if n else [],
             "outputs": list(n.outputs) if n else list(job.pipeline.sources),
             "fan_in": bool(n and n.fan_in),
+            "fan_out": n.fan_out.__name__ if n and n.fan_out else None,
             "dataset_level": bool(n and job.pipeline.is_global[name]),
             "version": n.version if n else None,
             "doc": n.doc if n else (job.items.__doc__ or "").strip().split("\n")[0],
@@ -156,7 +157,8 @@ def cmd_nodes(args: argparse.Namespace) -> int:
         return 0
     for e in entries:
         print(f"{e['name']}({', '.join(e['inputs'])}) -> {', '.join(e['outputs'])}"
-              f"{'  [fan-in]' if e['fan_in'] else ''}  {e['doc']}")
+              f"{'  [fan-in]' if e['fan_in'] else ''}{f'  [one per element of {fo}]' if (fo := e['fan_out']) else ''}"
+              f"  {e['doc']}")
         for p in e["params"]:
             print(f"    {p['name']}: {p['type']} = {p['default']!r}  {p['doc']}")
     return 0

@@ -60,8 +60,8 @@ def _load_input(b: Binding, hashes: Mapping[str, Any], store: Store) -> Any:
         return _load_source(value, h, item, b.name, store)
     if b.scope == "fan_in" and b.sources:
         return {item: _load_source(value, h, item, b.name, store) for item, value, h in b.sources}
-    if b.scope == "fan_in":
-        return {item: store.load(h) for item, h in hashes[b.name].items()}
+    if b.scope in ("fan_in", "elements"):
+        return {key: store.load(h) for key, h in hashes[b.name].items()}
     return store.load(hashes[b.name])
 
 
@@ -74,7 +74,7 @@ def execute(spec: Spec, *deps: Ref, lease_s: float = LEASE_S) -> Ref:
     start = time.perf_counter()
     refs = {d.exec_id: d for d in deps}
     hashes, skip, warnings = input_hashes(spec, refs)
-    base = dict(exec_id=spec.exec_id, item=spec.item, node=spec.node.name)
+    base = dict(exec_id=spec.exec_id, item=spec.item, node=spec.node.name, element=spec.element)
     if hashes is None:
         status = "failed" if skip and skip.startswith("source") else "skipped"
         return Ref(**base, status=status, error=skip, seconds=time.perf_counter() - start)
@@ -94,7 +94,8 @@ def execute(spec: Spec, *deps: Ref, lease_s: float = LEASE_S) -> Ref:
             values = spec.node.split_outputs(spec.node.func(*args, **spec.params))
             outputs = {name: store.put(value) for name, value in values.items()}
             seconds = time.perf_counter() - start
-            store.put_key(key, {"node": spec.node.name, "item": spec.item, "outputs": outputs, "inputs": hashes,
+            store.put_key(key, {"node": spec.node.name, "item": spec.item, **_element_field(spec),
+                                "outputs": outputs, "inputs": hashes,
                                 "params": dict(spec.params), "run_id": spec.run_id, "seconds": round(seconds, 6)})
         finally:
             if claim is not None:
@@ -104,6 +105,10 @@ def execute(spec: Spec, *deps: Ref, lease_s: float = LEASE_S) -> Ref:
     except Exception as exc:  # one execution's failure must not stop the others
         return Ref(**base, status="failed", inputs=hashes, error=f"{type(exc).__name__}: {exc}",
                    traceback=traceback.format_exc(), seconds=time.perf_counter() - start, warnings=warnings)
+
+
+def _element_field(spec: Spec) -> dict[str, str]:
+    return {} if spec.element is None else {"element": spec.element}
 
 
 # ---------------------------------------------------------------------------- schedulers

@@ -1,8 +1,9 @@
 """From a job and its items to executions, keys, and one Dask graph.
 
 Every (item, node) pair — or (dataset, node) for dataset-level nodes — is one
-*execution*. Its key hashes the node identity, its canonical parameters and the content
-hashes of its inputs; cache hits whose inputs are already known are resolved here in the
+*execution*; a fanned-out node has one per (item, node, element), so Dask sees (and
+runs in parallel) what would otherwise be a loop inside one function. A key hashes the
+node identity, its canonical parameters and the content hashes of its inputs; cache hits whose inputs are already known are resolved here in the
 client before anything is scheduled, and the rest become one Dask task each, which checks
 the cache again as it runs (that is where early cutoff shows).
 """
@@ -14,7 +15,7 @@ from typing import Any
 
 from .hashing import hash_value
 from .node import Node
-from .pipeline import Job, SourceValue
+from .pipeline import Job, Pipeline, SourceValue, Value
 from .store import Store
 
 DATASET = "*"  #: item id of dataset-level executions
@@ -28,7 +29,7 @@ class Binding:
     """Where one input of an execution comes from."""
 
     name: str
-    scope: str  # source | item | global | fan_in
+    scope: str  # source | item | global | fan_in | elements
     sources: tuple[tuple[str, SourceValue, str], ...] = ()  # (item, value, content hash)
     deps: tuple[tuple[str, str], ...] = ()  # (item, upstream execution id)
 
@@ -46,6 +47,7 @@ class Spec:
     storage_options: Mapping[str, Any]
     verify: str
     run_id: str
+    element: str | None = None  #: element id of a fanned-out node's execution
 
     @property
     def dep_ids(self) -> tuple[str, ...]:
@@ -71,14 +73,16 @@ class Ref:
     error: str | None = None
     traceback: str | None = None
     warnings: tuple[str, ...] = ()
+    element: str | None = None
 
     @property
     def ok(self) -> bool:
         return self.status in OK_STATUSES
 
 
-def exec_id(item: str, node: str) -> str:
-    return f"{item}/{node}"
+def exec_id(item: str, node: str, element: str | None = None) -> str:
+    """``item/node``, or ``item/node[element]`` for one element of a fanned-out node."""
+    return f"{item}/{node}" if element is None else f"{item}/{node}[{element}]"
 
 
 def execution_key(node: Node, params: Mapping[str, Any], inputs: Mapping[str, Any]) -> str:
@@ -99,41 +103,42 @@ def expand(
 ) -> list[Spec]:
     """All executions of *job* over *items*, in a topological order."""
     pipe = job.pipeline
+    elements = {name: n.elements(params[name]) for name, n in pipe.nodes.items() if n.fan_out is not None}
     specs: list[Spec] = []
     for name in pipe.order:
         node = pipe.nodes[name]
-        targets = [DATASET] if pipe.is_global[name] else list(items)
-        for item in targets:
-            bindings = []
-            for inp in node.inputs:
-                scope = pipe.input_scope(name, inp)
-                if scope == "source":
-                    bindings.append(Binding(inp, scope, sources=((item, items[item][inp], source_hashes[item, inp]),)))
-                elif scope == "item":
-                    bindings.append(Binding(inp, scope, deps=((item, exec_id(item, pipe.producer[inp].name)),)))
-                elif scope == "global":
-                    bindings.append(Binding(inp, scope, deps=((DATASET, exec_id(DATASET, pipe.producer[inp].name)),)))
-                elif inp in pipe.sources:  # fan-in over a source
-                    bindings.append(
-                        Binding(inp, scope, sources=tuple((i, items[i][inp], source_hashes[i, inp]) for i in items))
-                    )
-                else:  # fan-in over a per-item artifact
-                    producer = pipe.producer[inp].name
-                    bindings.append(Binding(inp, scope, deps=tuple((i, exec_id(i, producer)) for i in items)))
-            specs.append(
-                Spec(
-                    exec_id=exec_id(item, name),
-                    item=item,
-                    node=node,
-                    params=dict(params[name]),
-                    bindings=tuple(bindings),
-                    store_url=store.url,
-                    storage_options=store.storage_options,
-                    verify=store.verify,
-                    run_id=run_id,
-                )
-            )
+        for item in [DATASET] if pipe.is_global[name] else list(items):
+            bindings = tuple(_binding(pipe, name, inp, item, items, source_hashes, elements) for inp in node.inputs)
+            common = dict(item=item, node=node, store_url=store.url, storage_options=store.storage_options,
+                          verify=store.verify, run_id=run_id)
+            if node.fan_out is None:
+                specs.append(Spec(exec_id=exec_id(item, name), params=dict(params[name]), bindings=bindings, **common))
+                continue
+            for element, value in elements[name].items():
+                literal = Value(value)
+                own = Binding(node.element_input, "source", sources=((item, literal, literal.content_hash()),))
+                specs.append(Spec(exec_id=exec_id(item, name, element), params=node.func_params(params[name]),
+                                  bindings=(*bindings, own), element=element, **common))
     return specs
+
+
+def _binding(pipe: Pipeline, name: str, inp: str, item: str, items: Mapping[str, Mapping[str, SourceValue]],
+             source_hashes: Mapping[tuple[str, str], str], elements: Mapping[str, Mapping[str, Any]]) -> Binding:
+    """Where input *inp* of node *name*'s execution on *item* comes from."""
+    scope = pipe.input_scope(name, inp)
+    if scope == "source":
+        return Binding(inp, scope, sources=((item, items[item][inp], source_hashes[item, inp]),))
+    producer = pipe.producer[inp].name if inp in pipe.producer else ""
+    if scope == "item":
+        return Binding(inp, scope, deps=((item, exec_id(item, producer)),))
+    if scope == "global":
+        return Binding(inp, scope, deps=((DATASET, exec_id(DATASET, producer)),))
+    if scope == "elements":
+        at = DATASET if pipe.is_global[producer] else item
+        return Binding(inp, scope, deps=tuple((e, exec_id(at, producer, e)) for e in elements[producer]))
+    if inp in pipe.sources:  # fan-in over a source
+        return Binding(inp, scope, sources=tuple((i, items[i][inp], source_hashes[i, inp]) for i in items))
+    return Binding(inp, scope, deps=tuple((i, exec_id(i, producer)) for i in items))  # fan-in over items
 
 
 def input_hashes(spec: Spec, refs: Mapping[str, Ref]) -> tuple[dict[str, Any] | None, str | None, tuple[str, ...]]:
@@ -153,6 +158,11 @@ def input_hashes(spec: Spec, refs: Mapping[str, Ref]) -> tuple[dict[str, Any] | 
             hashes[b.name] = b.sources[0][2]
         elif b.scope == "fan_in" and b.sources:
             hashes[b.name] = {i: h for i, _, h in b.sources}
+        elif b.scope == "elements":  # a gather needs every element: a missing fold is not a smaller model
+            failed = [e for e, d in b.deps if not refs[d].ok]
+            if failed:
+                return None, f"input '{b.name}': element(s) {', '.join(failed)} failed upstream", ()
+            hashes[b.name] = {e: refs[d].outputs[b.name] for e, d in b.deps}
         elif b.scope == "fan_in":
             ok = {i: refs[d] for i, d in b.deps if refs[d].ok}
             missing = [i for i, d in b.deps if not refs[d].ok]
@@ -201,5 +211,6 @@ def resolve_cached(specs: list[Spec], store: Store) -> tuple[dict[str, Ref], lis
         if outputs is None:
             pending.append(spec)
         else:
-            refs[spec.exec_id] = Ref(spec.exec_id, spec.item, spec.node.name, "cached", key, outputs, hashes)
+            refs[spec.exec_id] = Ref(spec.exec_id, spec.item, spec.node.name, "cached", key, outputs, hashes,
+                                     element=spec.element)
     return refs, pending

@@ -53,6 +53,14 @@ class Node:
         as separate artifacts.
     fan_in : bool
         Run once over all items: each per-item input arrives as ``{item_id: value}``.
+    fan_out : callable or None
+        Lists the node's *elements* from its parameters (``{element_id: JSON-like value}``):
+        the node then runs once per element, the element value arriving as its last
+        positional argument (named *element_input*), each run its own cached execution.
+        Readers of its outputs receive ``{element_id: value}`` in the listing's order.
+    element_params : tuple of str
+        The parameters that belong to *fan_out* (they choose the elements, so they are not
+        passed to *func* and not part of an element's key: the element value is).
     version : str
         Bump to invalidate cached results when code the fingerprint cannot see changes.
     """
@@ -66,9 +74,36 @@ class Node:
     params: Mapping[str, Param] = field(default_factory=dict)
     doc: str = ""
     code: str = ""
+    fan_out: Callable[..., Mapping[str, Any]] | None = None
+    element_params: tuple[str, ...] = ()
+    element_input: str = ""
 
     def defaults(self) -> dict[str, Any]:
         return {name: p.default for name, p in self.params.items()}
+
+    def func_params(self, params: Mapping[str, Any]) -> dict[str, Any]:
+        """The parameters passed to :attr:`func` (all but the listing's)."""
+        return {k: v for k, v in params.items() if k not in self.element_params}
+
+    def elements(self, params: Mapping[str, Any]) -> dict[str, Any]:
+        """The elements a fanned-out node runs over, listed from its parameters.
+
+        Raises
+        ------
+        PipelineError
+            No listing, an empty listing, or element ids that are not non-empty strings free
+            of ``/``, ``[`` and ``]`` (they become part of execution ids).
+        """
+        if self.fan_out is None:
+            raise PipelineError(f"node '{self.name}': expected a fanned-out node, got one without fan_out")
+        listed = self.fan_out(**{k: params[k] for k in self.element_params})
+        if not isinstance(listed, Mapping) or not listed:
+            raise PipelineError(f"node '{self.name}': expected {self.fan_out.__qualname__} to list at least one "
+                                f"element as {{id: value}}, got {listed!r}")
+        bad = [k for k in listed if not isinstance(k, str) or not k or any(c in k for c in "/[]")]
+        if bad:
+            raise PipelineError(f"node '{self.name}': expected element ids without '/', '[' or ']', got {bad}")
+        return dict(listed)
 
     def split_outputs(self, result: Any) -> dict[str, Any]:
         """Map the function's return value onto the declared output names."""
@@ -133,6 +168,7 @@ def node(
     fan_in: bool = False,
     version: str = "1",
     params: Mapping[str, Any] | None = None,
+    fan_out: Callable[..., Mapping[str, Any]] | None = None,
 ) -> Node:
     """Declare *func* as a pipeline node.
 
@@ -152,6 +188,18 @@ def node(
         Defaults of this node's parameters that differ from the function's (one function
         wired twice with different settings, e.g. a variant for comparison); ``--set`` still
         overrides them.
+    fan_out : callable, optional
+        ``listing(*, param=default, …) -> {element_id: value}``: run *func* once per element
+        (see :class:`Node`); *func* takes one positional argument more than *inputs*, the
+        element. The listing's parameters are the node's too (``--set NAME.PARAM=…``).
+
+    Examples
+    --------
+    >>> def folds(*, k=3): return {f"fold {i}": i for i in range(k)}
+    >>> def fit(data, fold, *, scale=1.0): return scale * fold
+    >>> n = node(fit, inputs="data", outputs="model", fan_out=folds)
+    >>> sorted(n.params), n.element_params, n.element_input, list(n.elements({"k": 2, "scale": 1.0}))
+    (['k', 'scale'], ('k',), 'fold', ['fold 0', 'fold 1'])
     """
     inputs_t = (inputs,) if isinstance(inputs, str) else tuple(inputs)
     outputs_t = (outputs,) if isinstance(outputs, str) else tuple(outputs)
@@ -166,12 +214,16 @@ def node(
         p for p in inspect.signature(func).parameters.values()
         if p.kind in (inspect.Parameter.POSITIONAL_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD)
     ]
-    if len(positional) != len(inputs_t):
+    element_input = positional.pop().name if fan_out is not None and positional else ""
+    if len(positional) != len(inputs_t) or element_input in inputs_t or (fan_out is not None and not element_input):
         raise PipelineError(
             f"node '{name}': expected {len(positional)} inputs for {func.__qualname__}"
-            f"({', '.join(p.name for p in positional)}), got {len(inputs_t)}: {list(inputs_t)}"
+            f"({', '.join(p.name for p in positional)}){' and its element last' if fan_out else ''}, "
+            f"got {len(inputs_t)}: {list(inputs_t)}"
         )
     declared = declared_params(func)
+    listing = _listing_params(name, func, fan_out, declared)
+    declared.update(listing)
     for key, value in dict(params or {}).items():
         if key not in declared:
             raise PipelineError(f"node '{name}': expected parameters of {func.__qualname__}, got unknown "
@@ -189,4 +241,23 @@ def node(
         params=declared,
         doc=(inspect.getdoc(func) or "").split("\n\n")[0].replace("\n", " "),
         code=fingerprint(func, extra),
+        fan_out=fan_out,
+        element_params=tuple(listing),
+        element_input=element_input,
     )
+
+
+def _listing_params(name: str, func: Callable[..., Any], fan_out: Callable[..., Any] | None,
+                    declared: Mapping[str, Param]) -> dict[str, Param]:
+    """The keyword-only parameters of a fan-out listing, which must not shadow *func*'s."""
+    if fan_out is None:
+        return {}
+    if any(p.kind is not inspect.Parameter.KEYWORD_ONLY for p in inspect.signature(fan_out).parameters.values()):
+        raise PipelineError(f"node '{name}': expected fan_out {fan_out.__qualname__} to take keyword-only "
+                            "parameters only")
+    listing = declared_params(fan_out)
+    shared = sorted(set(listing) & set(declared))
+    if shared:
+        raise PipelineError(f"node '{name}': expected distinct parameters of {func.__qualname__} and "
+                            f"{fan_out.__qualname__}, got both declaring {shared}")
+    return listing

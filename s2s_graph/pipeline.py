@@ -5,6 +5,8 @@ dataset-level ("global") nodes, which run once — a ``fan_in`` node receives ea
 input as ``{item_id: value}``, and a node whose inputs are all dataset-level is itself
 dataset-level. Per-item nodes may read dataset-level artifacts (a trained classifier).
 Sources are the per-item inputs the engine provides (a sketch file's bytes, a literal).
+A fanned-out node (``node(…, fan_out=listing)``) runs once per element of its listing; a
+node reading its outputs gathers them as ``{element_id: value}`` (scope ``elements``).
 """
 from __future__ import annotations
 
@@ -127,11 +129,29 @@ class Pipeline:
             self.is_global[name] = n.fan_in or (bool(n.inputs) and not reads_items)
             if not n.inputs and not n.fan_in:
                 raise PipelineError(f"node '{name}': expected at least one input or fan_in=True, got neither")
+        for n in nodes:
+            self._check_gather(n)
+
+    def _check_gather(self, n: Node) -> None:
+        """Outputs of a fanned-out node are gathered by a node of its own level, fanned out or not."""
+        for inp in n.inputs:
+            producer = self.producer.get(inp)
+            if producer is None or producer.fan_out is None:
+                continue
+            if n.fan_out is not None:
+                raise PipelineError(f"node '{n.name}': reads '{inp}' of fanned-out node '{producer.name}'; expected "
+                                    "a node that gathers its elements in between, got another fanned-out node")
+            if self.is_global[n.name] and not self.is_global[producer.name]:
+                raise PipelineError(f"node '{n.name}': reads '{inp}' of per-item fanned-out node '{producer.name}' "
+                                    "over all items; expected a per-item node that gathers its elements first")
 
     def input_scope(self, node_name: str, input_name: str) -> str:
-        """``source``, ``item`` (per-item artifact), ``global``, or ``fan_in`` (dict over items)."""
+        """``source``, ``item`` (per-item artifact), ``global``, ``fan_in`` (dict over items) or
+        ``elements`` (dict over a fanned-out node's elements)."""
         if input_name in self.sources:
             return "fan_in" if self.is_global[node_name] else "source"
+        if self.producer[input_name].fan_out is not None:
+            return "elements"
         producer_global = self.is_global[self.producer[input_name].name]
         if producer_global:
             return "global"

@@ -59,8 +59,10 @@ def plan(job: Job, store: Store, overrides: Mapping[str, Mapping[str, Any]] | No
             reason = f"input {', '.join(repr(n) for n in names)} is recomputed (may cut off)"
         else:
             hashes, skip, _ = input_hashes(spec, refs)
-            reason = skip if hashes is None else _why(spec, hashes, previous.get((spec.item, spec.node.name)))
-        would_run.append({"item": spec.item, "node": spec.node.name, "reason": reason})
+            reason = skip if hashes is None else _why(spec, hashes,
+                                                      previous.get((spec.item, spec.node.name, spec.element)))
+        would_run.append({"item": spec.item, "node": spec.node.name,
+                          **({} if spec.element is None else {"element": spec.element}), "reason": reason})
     by_node: dict[str, dict[str, int]] = {n: dict.fromkeys(STATUSES, 0) for n in job.pipeline.order}
     for ref in refs.values():
         by_node[ref.node]["cached"] += 1

@@ -11,7 +11,7 @@ from types import MappingProxyType
 from typing import Any
 
 from .errors import RunFailedError
-from .graph import Ref, Spec
+from .graph import Ref, Spec, exec_id
 
 STATUSES = ("computed", "cached", "cutoff", "failed", "skipped")
 
@@ -40,6 +40,7 @@ def execution_entry(spec: Spec, ref: Ref) -> dict[str, Any]:
     return {
         "item": ref.item,
         "node": ref.node,
+        **({} if ref.element is None else {"element": ref.element}),
         "key": ref.key,
         "status": ref.status,
         "seconds": round(ref.seconds, 6),
@@ -57,17 +58,22 @@ def execution_entry(spec: Spec, ref: Ref) -> dict[str, Any]:
 def failure_lines(refs: Iterable[Ref]) -> list[str]:
     """One line per failed execution (skipped descendants are counted, not listed)."""
     refs = list(refs)
-    lines = [f"FAILED item={r.item} node={r.node}: {r.error}" for r in refs if r.status == "failed"]
+    lines = [f"FAILED item={r.item} node={_node_label(r)}: {r.error}" for r in refs if r.status == "failed"]
     skipped = sum(r.status == "skipped" for r in refs)
     if skipped:
         lines.append(f"SKIPPED {skipped} execution(s) downstream of failures")
-    lines.extend(f"WARNING item={r.item} node={r.node}: {w}" for r in refs for w in r.warnings)
+    lines.extend(f"WARNING item={r.item} node={_node_label(r)}: {w}" for r in refs for w in r.warnings)
     return lines
+
+
+def _node_label(ref: Ref) -> str:
+    return ref.node if ref.element is None else f"{ref.node}[{ref.element}]"
 
 
 @dataclass(frozen=True)
 class Execution:
-    """One execution of a run record: a node on an item (``"*"`` for a dataset-level node)."""
+    """One execution of a run record: a node on an item (``"*"`` for a dataset-level node), and
+    for a fanned-out node one of its elements."""
 
     item: str
     node: str
@@ -78,6 +84,7 @@ class Execution:
     key: str | None = None
     error: str | None = None
     warnings: tuple[str, ...] = ()
+    element: str | None = None
 
 
 @dataclass(frozen=True)
@@ -107,7 +114,8 @@ class RunRecord:
                                      seconds=float(e.get("seconds") or 0.0),
                                      outputs=MappingProxyType(dict(e.get("outputs") or {})),
                                      inputs=MappingProxyType(dict(e.get("inputs") or {})), key=e.get("key"),
-                                     error=e.get("error"), warnings=tuple(e.get("warnings") or ()))
+                                     error=e.get("error"), warnings=tuple(e.get("warnings") or ()),
+                                     element=e.get("element"))
                            for e in record["executions"])
         return cls(run_id=str(record.get("run_id", "")), items=tuple(record.get("items", ())),
                    summary=MappingProxyType(dict(record.get("summary", {}))), executions=executions)
@@ -152,12 +160,13 @@ class RunRecord:
         if failed:
             first = failed[0]
             raise RunFailedError(f"{what + ': ' if what else ''}{len(failed)} executions failed, first "
-                                 f"{first.item}/{first.node}: {first.error}")
+                                 f"{exec_id(first.item, first.node, first.element)}: {first.error}")
 
     def failure_lines(self) -> list[str]:
         """:func:`failure_lines` of the record's executions."""
-        return failure_lines(Ref(exec_id=f"{e.item}/{e.node}", item=e.item, node=e.node, status=e.status,
-                                 error=e.error, warnings=e.warnings) for e in self.executions)
+        return failure_lines(Ref(exec_id=exec_id(e.item, e.node, e.element), item=e.item, node=e.node,
+                                 status=e.status, error=e.error, warnings=e.warnings, element=e.element)
+                             for e in self.executions)
 
 
 def record_failure_lines(record: Mapping[str, Any]) -> list[str]:
@@ -165,11 +174,11 @@ def record_failure_lines(record: Mapping[str, Any]) -> list[str]:
     return RunRecord.of(record).failure_lines()
 
 
-def previous_executions(records: Iterable[Mapping[str, Any]]) -> dict[tuple[str, str], dict[str, Any]]:
-    """Latest recorded execution per (item, node), from records given newest first."""
-    latest: dict[tuple[str, str], dict[str, Any]] = {}
+def previous_executions(records: Iterable[Mapping[str, Any]]) -> dict[tuple[str, str, str | None], dict[str, Any]]:
+    """Latest recorded execution per (item, node, element), from records given newest first."""
+    latest: dict[tuple[str, str, str | None], dict[str, Any]] = {}
     for record in records:
         for entry in record.get("executions", []):
             if entry.get("key") and entry["status"] in ("computed", "cached", "cutoff"):
-                latest.setdefault((entry["item"], entry["node"]), entry)
+                latest.setdefault((entry["item"], entry["node"], entry.get("element")), entry)
     return latest

@@ -7,6 +7,7 @@ and the archive is rewritten with fixed timestamps, which keeps skops' own loade
 """
 from __future__ import annotations
 
+import functools
 import io
 import re
 import zipfile
@@ -51,7 +52,17 @@ def dump_model(estimator: Any) -> bytes:
 
 
 def load_model(data: bytes) -> Any:
-    """The estimator back from :func:`dump_model` bytes (skops' audited loader)."""
+    """The estimator back from :func:`dump_model` bytes (skops' audited loader).
+
+    Kept per process, keyed by the bytes themselves (the same bytes give the same estimator, so
+    the cache cannot change a result): a worker classifying many sketches loads each fold's
+    model once. Callers only predict with it, never refit it.
+    """
+    return _load(bytes(data))
+
+
+@functools.lru_cache(maxsize=16)
+def _load(data: bytes) -> Any:
     import skops.io as sio
 
-    return sio.loads(bytes(data), trusted=TRUSTED)
+    return sio.loads(data, trusted=TRUSTED)

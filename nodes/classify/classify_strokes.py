@@ -45,7 +45,7 @@ def classify_strokes(features: FeatureTable, classifier: StrokeClassifier, *,
     features : FeatureTable
         The sketch's stroke features.
     classifier : StrokeClassifier
-        From :func:`~nodes.classify.train_classifier.train_classifier`.
+        From :func:`~nodes.classify.assemble_classifier.assemble_classifier`.
     fallback_min_scribble_share : float, default 0.1, in [0, 1]
         On a sketch classified wholly by the fallback model, fewer Scribble strokes than this
         share of its strokes are typed Shape (0 turns the rule off). The default sits above the

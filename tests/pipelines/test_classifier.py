@@ -30,6 +30,22 @@ def test_ablation_has_all_configurations_and_the_best_model_separates(built):
     assert split["n_train"] + split["n_test"] == 2428 + 1753 and 5 <= len(split["test_sketches"]) <= 15
 
 
+def test_one_models_grid_changed_plans_only_its_configurations(built):
+    from pipelines.dataset import dataset_job
+    from s2s_graph.plan import plan
+
+    from .conftest import SMALL_GRIDS
+
+    store, _ = built
+    overrides = {**SMALL_GRIDS, "ablation_study": {**SMALL_GRIDS["ablation_study"], "xgbrf_max_depth": [7]}}
+    planned = plan(dataset_job(), store, overrides)
+    grids = [e for e in planned["would_run"] if e["node"] in ("ablation_study", "train_classifier")]
+    assert sorted(e["element"] for e in grids) == sorted(f"{p} XGBRF {s}" for p in ("stroke_split", "sketch_split")
+                                                         for s in ("GEO|STY", "GEO", "STY", "GEO&STY"))
+    assert {e["reason"] for e in grids} == {"input 'configuration' changed"}
+    assert planned["by_node"]["ablation_study"]["cached"] == 8 and planned["by_node"]["train_classifier"]["cached"] == 12
+
+
 def test_every_dataset_sketch_is_classified_by_a_model_that_never_saw_it(built):
     store, record = built
     classifier = artifact(store, record, "*", "classifier")
@@ -43,16 +59,19 @@ def test_every_dataset_sketch_is_classified_by_a_model_that_never_saw_it(built):
 
 
 def test_same_inputs_same_classifier_bytes(built):
-    from nodes.classify.train_classifier import train_classifier
     from s2s_graph.store import Store
+    from tests.nodes.classify.conftest import train_in_process
 
     from .conftest import SMALL_GRIDS
 
     store, record = built
     source = artifact(store, record, "*", "training_set")
     assert source.n_strokes == 4181
-    trained = next(e for e in record["executions"] if e["node"] == "train_classifier")
-    again = train_classifier(source, artifact(store, record, "*", "relevance"), **SMALL_GRIDS["train_classifier"])
+    fits = [e for e in record["executions"] if e["node"] == "train_classifier"]
+    assert [e["element"] for e in fits] == [f"{s} {k}" for s in ("GEO|STY", "GEO")
+                                            for k in ("fold 0", "fold 1", "fold 2", "fold 3", "fold 4", "final")]
+    trained = next(e for e in record["executions"] if e["node"] == "assemble_classifier")
+    again = train_in_process(source, artifact(store, record, "*", "relevance"), **SMALL_GRIDS["train_classifier"])
     # an artifact's hash is its bytes' digest: the model trained here, in this process, is byte for
     # byte the one a worker process trained in the session build
     assert Store("memory://again").put(again) == trained["outputs"]["classifier"]

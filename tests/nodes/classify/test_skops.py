@@ -35,3 +35,10 @@ def test_archive_holds_only_the_schema_and_arrays_with_fixed_timestamps():
         assert "schema.json" in z.namelist()
         assert all(i.date_time == (1980, 1, 1, 0, 0, 0) for i in z.infolist())
         assert all(n == "schema.json" or n.endswith(".npy") for n in z.namelist())
+
+
+def test_the_same_bytes_are_loaded_once_per_process():
+    data = dump_model(_fit(2)[0])
+    first = load_model(np.frombuffer(data, np.uint8))
+    assert load_model(bytes(data)) is first  # an array or bytes of the same content: one estimator
+    assert load_model(dump_model(_fit(3)[0])) is not first

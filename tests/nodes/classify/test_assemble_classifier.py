@@ -3,19 +3,23 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import dataclasses
+
+from nodes.classify.assemble_classifier import assemble_classifier
+from nodes.classify.classifier_fits import classifier_fits
 from nodes.classify.classify_strokes import classify_strokes
-from nodes.classify.train_classifier import train_classifier
+from nodes.classify.fit_stroke_model import fit_stroke_model
 from nodes.classify.training_set import training_set
 from nodes.features.feature_table import FeatureTable
 
-from .conftest import make_table
+from .conftest import make_table, train_in_process
 
 SMALL = {"rf_n_estimators": (10,), "rf_min_samples_leaf": (1,), "n_folds": 3, "cv_folds": 2}
 
 
 @pytest.fixture
 def classifier(tables, relevance):
-    return train_classifier(training_set(tables), relevance, **SMALL)
+    return train_in_process(training_set(tables), relevance, **SMALL)
 
 
 def test_one_fold_model_per_fold_and_final_models(classifier, tables):
@@ -34,7 +38,7 @@ def test_one_fold_model_per_fold_and_final_models(classifier, tables):
 
 
 def test_training_is_deterministic(tables, relevance, classifier):
-    again = train_classifier(training_set(tables), relevance, n_jobs=1, **SMALL)
+    again = train_in_process(training_set(tables), relevance, n_jobs=2, **SMALL)
     assert bytes(again.final) == bytes(classifier.final)
     np.testing.assert_array_equal(again.folds.values, classifier.folds.values)
 
@@ -86,19 +90,55 @@ def test_missing_geo_values_are_an_error_naming_the_stroke(classifier):
         classify_strokes(new, classifier)
 
 
+def test_one_element_per_fold_and_final_model_of_each_subset():
+    fits = classifier_fits(n_folds=3)
+    assert list(fits) == [f"{s} {k}" for s in ("GEO|STY", "GEO") for k in ("fold 0", "fold 1", "fold 2", "final")]
+    assert fits["GEO final"] == {"role": "fallback", "subset": "GEO", "fold": None, "n_folds": 3}
+
+
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        ({"model": "XGBRF"}, "expected model 'RF'"),
         ({"subset": "ALL"}, "expected subset in"),
         ({"fallback_subset": "geo"}, "expected fallback_subset in"),
-        ({"n_folds": 7}, "n_folds <= 6 sketches"),
         ({"n_folds": 1}, "2 <= n_folds"),
     ],
 )
-def test_rejects(tables, relevance, kwargs, match):
+def test_listing_rejects(kwargs, match):
     with pytest.raises(ValueError, match=match):
-        train_classifier(training_set(tables), relevance, **{**SMALL, **kwargs})
+        classifier_fits(**kwargs)
+
+
+@pytest.mark.parametrize(
+    "kwargs, fit, match",
+    [
+        ({"model": "XGBRF"}, {}, "expected model 'RF'"),
+        ({}, {"n_folds": 7}, "n_folds <= 6 sketches"),
+        ({"cv_folds": 1}, {}, "cv_folds >= 2"),
+    ],
+)
+def test_fit_rejects(tables, relevance, kwargs, fit, match):
+    element = {**classifier_fits(n_folds=3)["GEO fold 0"], **fit}
+    with pytest.raises(ValueError, match=match):
+        fit_stroke_model(training_set(tables), relevance, element, **{"rf_n_estimators": (10,), **kwargs})
+
+
+@pytest.fixture
+def fits(tables, relevance):
+    data = training_set(tables)
+    return {k: fit_stroke_model(data, relevance, v, rf_n_estimators=(10,), rf_min_samples_leaf=(1,), cv_folds=2)
+            for k, v in classifier_fits(n_folds=3).items()}
+
+
+def test_assembly_rejects_a_missing_final_model(tables, fits):
+    with pytest.raises(ValueError, match=r"expected main fits for folds 0..k-1 and one final, got folds \[0, 1, 2\]"):
+        assemble_classifier(training_set(tables), {k: v for k, v in fits.items() if k != "GEO|STY final"})
+
+
+def test_assembly_rejects_fits_of_other_data(tables, fits):
+    stale = {**fits, "GEO fold 1": dataclasses.replace(fits["GEO fold 1"], training_hash="other")}
+    with pytest.raises(ValueError, match=r"got \['GEO fold 1'\] of another"):
+        assemble_classifier(training_set(tables), stale)
 
 
 NO_STYLUS = ("AvgSpeed", "Duration", "ColorShift", "AvgPressure")
@@ -133,3 +173,12 @@ def test_the_scribble_share_rule_leaves_sketches_with_stylus_data_alone(classifi
 def test_rejects_a_scribble_share_outside_0_1(classifier, tables, share):
     with pytest.raises(ValueError, match=r"expected fallback_min_scribble_share in \[0, 1\], got"):
         classify_strokes(tables["S02"], classifier, fallback_min_scribble_share=share)
+
+
+def test_doctests():
+    import doctest
+
+    import nodes.classify.classifier_fits as module
+
+    result = doctest.testmod(module)
+    assert result.attempted > 0 and result.failed == 0

@@ -149,8 +149,8 @@ def cmd_nodes(args: argparse.Namespace) -> int:
             "dataset_level": bool(n and job.pipeline.is_global[name]),
             "version": n.version if n else None,
             "doc": n.doc if n else (job.items.__doc__ or "").strip().split("\n")[0],
-            "params": [{"name": p.name, "type": p.type_name(), "default": defaults[name][p.name], "doc": p.doc}
-                       for p in table[name].values()],
+            "params": [{"name": p.name, "type": p.type_name(), "default": defaults[name][p.name], "doc": p.doc,
+                        "range": [c.describe() for c in p.constraints]} for p in table[name].values()],
         })
     if args.json:
         print(json.dumps(entries, indent=2, default=str))
@@ -160,7 +160,8 @@ def cmd_nodes(args: argparse.Namespace) -> int:
               f"{'  [fan-in]' if e['fan_in'] else ''}{f'  [one per element of {fo}]' if (fo := e['fan_out']) else ''}"
               f"  {e['doc']}")
         for p in e["params"]:
-            print(f"    {p['name']}: {p['type']} = {p['default']!r}  {p['doc']}")
+            ranges = f" ({', '.join(p['range'])})" if p["range"] else ""
+            print(f"    {p['name']}: {p['type']} = {p['default']!r}{ranges}  {p['doc']}")
     return 0
 
 

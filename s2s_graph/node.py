@@ -15,6 +15,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from .constraints import parameter_constraints
 from .errors import PipelineError, close_matches
 from .hashing import fingerprint
 
@@ -29,6 +30,7 @@ class Param:
     type: Any
     default: Any
     doc: str = ""
+    constraints: tuple[Any, ...] = ()  #: :mod:`~s2s_graph.constraints` from the annotation
 
     def type_name(self) -> str:
         t = self.type
@@ -149,13 +151,15 @@ def declared_params(func: Callable[..., Any]) -> dict[str, Param]:
     except Exception as exc:  # unresolvable annotation: a declaration error, say so
         raise PipelineError(f"cannot resolve annotations of {func.__qualname__}: {exc}") from exc
     docs = _param_docs(func)
+    ranges = parameter_constraints(func)
     params: dict[str, Param] = {}
     for p in sig.parameters.values():
         if p.kind is not inspect.Parameter.KEYWORD_ONLY:
             continue
         if p.default is inspect.Parameter.empty:
             raise PipelineError(f"{func.__qualname__}: keyword-only parameter '{p.name}' needs a default")
-        params[p.name] = Param(p.name, hints.get(p.name, type(p.default)), p.default, docs.get(p.name, ""))
+        params[p.name] = Param(p.name, hints.get(p.name, type(p.default)), p.default, docs.get(p.name, ""),
+                               ranges.get(p.name, ()))
     return params
 
 

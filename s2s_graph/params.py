@@ -1,7 +1,8 @@
 """Parameter overrides: ``--set NODE.PARAM=VALUE`` and ``--params FILE.toml``.
 
-Values are checked against the declared types (scikit-learn style: the error says what
-was expected and what was given); unknown nodes or parameters list close matches.
+Values are checked against the declared types and ranges (:mod:`~s2s_graph.constraints`;
+scikit-learn style: the error says what was expected and what was given) before anything
+runs; unknown nodes or parameters list close matches.
 """
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ import typing
 from collections.abc import Iterable, Mapping
 from typing import Any
 
+from .constraints import violation
 from .errors import ParameterError, close_matches
 from .node import Param
 from .pipeline import Job
@@ -134,6 +136,11 @@ def resolve(job: Job, overrides: Mapping[str, Mapping[str, Any]]) -> Overrides:
             if isinstance(value, str) and spec.type is not str:
                 value = _literal(value)
             effective[node_name][param] = coerce(value, spec.type, f"{node_name}.{param}")
+    for node_name, params in table.items():  # defaults too: a wiring's `params=` may break a range
+        for param, spec in params.items():
+            message = violation(param, effective[node_name][param], spec.constraints)
+            if message:
+                raise ParameterError(f"{node_name}.{param}: {message}")
     return effective
 
 

@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from s2s_graph.constraints import Annotated, Interval, check_parameters
+
 from .baseline_surface import (
     BaselineSurface,
     check_normal_parameters,
@@ -36,8 +38,8 @@ from .stroke_point_cloud import StrokePointCloud
 def poisson_surface(
     cloud: StrokePointCloud,
     *,
-    depth: int = 8,
-    density_quantile: float = 0.05,
+    depth: Annotated[int, Interval(1, 12, integer=True)] = 8,
+    density_quantile: Annotated[float, Interval(0, 1, closed="left")] = 0.05,
     normals: str = "canvas",
     knn: int = 30,
 ) -> BaselineSurface:
@@ -69,11 +71,7 @@ def poisson_surface(
     ValueError
         For invalid parameters, or a cloud of fewer than 4 points or of one repeated point.
     """
-    if isinstance(depth, bool) or not isinstance(depth, (int, np.integer)) or not 1 <= depth <= 12:
-        raise ValueError(f"expected an integer depth in 1..12, got {depth!r}")
-    if isinstance(density_quantile, bool) or not isinstance(density_quantile, (int, float, np.integer, np.floating)) \
-            or not 0 <= density_quantile < 1:
-        raise ValueError(f"expected density_quantile in [0, 1), got {density_quantile!r}")
+    check_parameters(poisson_surface, locals())
     check_normal_parameters(normals, knn)
     n = checked_cloud(cloud, "poisson_surface")
 

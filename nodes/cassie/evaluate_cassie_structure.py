@@ -13,6 +13,7 @@ from scipy.spatial.distance import cdist
 from nodes.network.curve_network import CurveNetwork
 from nodes.network.matching import chains, f1, match_within
 from nodes.surface.patches import Patches
+from s2s_graph.constraints import Annotated, Interval, check_parameters
 
 #: ``sketchSystem`` of a CASSIE ``raw_data`` file drawn in the Patch system (0 freehand, 1 armature).
 PATCH_SYSTEM = 2
@@ -30,8 +31,8 @@ def evaluate_cassie_structure(
     graph: bytes | None,
     raw_data: bytes | None,
     *,
-    radius: float = 0.02,
-    min_jaccard: float = 0.5,
+    radius: Annotated[float, Interval(0, closed="neither")] = 0.02,
+    min_jaccard: Annotated[float, Interval(0, 1, closed="right")] = 0.5,
     final_patches_only: bool = False,
     chain_nodes: str = "degree2",
 ) -> dict[str, Any]:
@@ -115,10 +116,7 @@ def evaluate_cassie_structure(
         graph / raw_data file that is not CASSIE's JSON, or *final_patches_only* without a
         graph.
     """
-    if not (np.isfinite(radius) and radius > 0):
-        raise ValueError(f"expected radius > 0 metres, got {radius}")
-    if not (np.isfinite(min_jaccard) and 0 < min_jaccard <= 1):
-        raise ValueError(f"expected min_jaccard in (0, 1], got {min_jaccard}")
+    check_parameters(evaluate_cassie_structure, locals())
     if chain_nodes not in CHAIN_NODES:
         raise ValueError(f"expected chain_nodes in {CHAIN_NODES}, got {chain_nodes!r}")
     system, cassie_patches = _read_patches(raw_data)

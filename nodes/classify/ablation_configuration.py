@@ -10,6 +10,7 @@ from sklearn.metrics import accuracy_score, precision_score, recall_score
 from sklearn.model_selection import GridSearchCV, GroupKFold, GroupShuffleSplit, StratifiedKFold, train_test_split
 
 from nodes.sketch.model import SHAPE
+from s2s_graph.constraints import Annotated, Interval, check_parameters
 
 from ._estimators import make_estimator
 from .feature_subsets import feature_subsets
@@ -21,10 +22,10 @@ def ablation_configuration(
     relevance: Mapping[str, Any],
     configuration: Mapping[str, Any],
     *,
-    test_size: float = 0.2,
-    cv_folds: int = 5,
+    test_size: Annotated[float, Interval(0, 1, closed="neither")] = 0.2,
+    cv_folds: Annotated[int, Interval(2)] = 5,
     seed: int = 0,
-    n_jobs: int = 1,
+    n_jobs: Annotated[int, Interval(1)] = 1,
 ) -> dict[str, Any]:
     """One (protocol, model, subset) configuration of the paper's Table 3, trained and tested.
 
@@ -61,10 +62,7 @@ def ablation_configuration(
         "best_params", "cv_accuracy", "n_train", "n_test"}}``; ``rows`` empty and ``config``
         None when the subset retains no feature. Fractions in [0, 1].
     """
-    if not 0 < test_size < 1:
-        raise ValueError(f"expected 0 < test_size < 1, got {test_size}")
-    if cv_folds < 2 or n_jobs < 1:
-        raise ValueError(f"expected cv_folds >= 2 and n_jobs >= 1, got {cv_folds} and {n_jobs}")
+    check_parameters(ablation_configuration, locals())
     protocol, model, subset = (configuration[k] for k in ("protocol", "model", "subset"))
     train, test = _split(data, protocol, test_size, seed)
     result: dict[str, Any] = {"protocol": protocol, "seed": seed, "rows": [], "config": None, "split": {

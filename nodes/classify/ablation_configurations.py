@@ -3,6 +3,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from s2s_graph.constraints import Annotated, Interval, NonEmpty, Options, check_parameters
+
 from ._estimators import MODELS, param_grid
 from .feature_subsets import SUBSETS
 
@@ -13,12 +15,12 @@ PROTOCOLS: tuple[str, ...] = ("stroke_split", "sketch_split")
 
 def ablation_configurations(
     *,
-    protocols: tuple[str, ...] = PROTOCOLS,
-    models: tuple[str, ...] = MODELS,
-    rf_n_estimators: tuple[int, ...] = (100, 300),
-    rf_min_samples_leaf: tuple[int, ...] = (1, 3),
-    xgbrf_n_estimators: tuple[int, ...] = (100, 300),
-    xgbrf_max_depth: tuple[int, ...] = (6, 12),
+    protocols: Annotated[tuple[str, ...], NonEmpty(), Options(PROTOCOLS)] = PROTOCOLS,
+    models: Annotated[tuple[str, ...], NonEmpty(), Options(MODELS)] = MODELS,
+    rf_n_estimators: Annotated[tuple[int, ...], NonEmpty(), Interval(1)] = (100, 300),
+    rf_min_samples_leaf: Annotated[tuple[int, ...], NonEmpty(), Interval(1)] = (1, 3),
+    xgbrf_n_estimators: Annotated[tuple[int, ...], NonEmpty(), Interval(1)] = (100, 300),
+    xgbrf_max_depth: Annotated[tuple[int, ...], NonEmpty(), Interval(1)] = (6, 12),
 ) -> dict[str, dict[str, Any]]:
     """Every (protocol, model, subset) configuration of the paper's Table 3, with its model's grid.
 
@@ -46,9 +48,7 @@ def ablation_configurations(
     >>> list(configs)[:2], configs["sketch_split RF GEO"]["grid"]
     (['sketch_split RF GEO|STY', 'sketch_split RF GEO'], {'clf__n_estimators': [10], 'clf__min_samples_leaf': [1, 3]})
     """
-    unknown = [p for p in protocols if p not in PROTOCOLS] + [m for m in models if m not in MODELS]
-    if unknown or not protocols or not models:
-        raise ValueError(f"expected protocols from {PROTOCOLS} and models from {MODELS}, got {protocols}, {models}")
+    check_parameters(ablation_configurations, locals())
     grids = {"rf_n_estimators": rf_n_estimators, "rf_min_samples_leaf": rf_min_samples_leaf,
              "xgbrf_n_estimators": xgbrf_n_estimators, "xgbrf_max_depth": xgbrf_max_depth}
     return {

@@ -3,11 +3,14 @@ from __future__ import annotations
 
 from typing import Any
 
+from s2s_graph.constraints import Annotated, Interval, Options, check_parameters
+
 from .feature_subsets import SUBSETS
 
 
-def classifier_fits(*, subset: str = "GEO|STY", fallback_subset: str = "GEO",
-                    n_folds: int = 5) -> dict[str, dict[str, Any]]:
+def classifier_fits(*, subset: Annotated[str, Options(SUBSETS)] = "GEO|STY",
+                    fallback_subset: Annotated[str, Options(SUBSETS)] = "GEO",
+                    n_folds: Annotated[int, Interval(2)] = 5) -> dict[str, dict[str, Any]]:
     """Per feature subset, one model per sketch fold and one final model.
 
     Each element is fitted on its own (:func:`~nodes.classify.fit_stroke_model.fit_stroke_model`)
@@ -34,11 +37,7 @@ def classifier_fits(*, subset: str = "GEO|STY", fallback_subset: str = "GEO",
     >>> list(classifier_fits(n_folds=2))
     ['GEO|STY fold 0', 'GEO|STY fold 1', 'GEO|STY final', 'GEO fold 0', 'GEO fold 1', 'GEO final']
     """
-    for name, value in (("subset", subset), ("fallback_subset", fallback_subset)):
-        if value not in SUBSETS:
-            raise ValueError(f"expected {name} in {SUBSETS}, got {value!r}")
-    if n_folds < 2:
-        raise ValueError(f"expected 2 <= n_folds, got {n_folds}")
+    check_parameters(classifier_fits, locals())
     return {
         f"{name} {'final' if k is None else f'fold {k}'}": {"role": role, "subset": name, "fold": k, "n_folds": n_folds}
         for role, name in (("main", subset), ("fallback", fallback_subset))

@@ -5,6 +5,7 @@ import numpy as np
 
 from nodes.features.feature_table import FeatureTable
 from nodes.sketch.model import SHAPE
+from s2s_graph.constraints import Annotated, Interval, check_parameters
 
 from ._skops import load_model
 from .stroke_classifier import StrokeClassifier
@@ -23,7 +24,7 @@ def _usable(values: np.ndarray) -> np.ndarray:
 
 
 def classify_strokes(features: FeatureTable, classifier: StrokeClassifier, *,
-                     fallback_min_scribble_share: float = 0.1) -> StrokeTypes:
+                     fallback_min_scribble_share: Annotated[float, Interval(0, 1)] = 0.1) -> StrokeTypes:
     """Predicted type and Shape probability of every stroke.
 
     A sketch the classifier was trained on is classified by its fold's model, which never
@@ -63,8 +64,7 @@ def classify_strokes(features: FeatureTable, classifier: StrokeClassifier, *,
         A stroke lacks a feature of the fallback model too (named with its stroke id), or
         ``fallback_min_scribble_share`` is outside [0, 1].
     """
-    if not 0.0 <= fallback_min_scribble_share <= 1.0:
-        raise ValueError(f"expected fallback_min_scribble_share in [0, 1], got {fallback_min_scribble_share}")
+    check_parameters(classify_strokes, locals())
     main = _columns(features, classifier.features)
     geo = _columns(features, classifier.fallback_features)
     absent = [f for f, col in zip(classifier.features, main.T) if not _usable(col).any()]

@@ -8,7 +8,9 @@ import numpy as np
 from joblib import parallel_config
 from sklearn.model_selection import GridSearchCV, GroupKFold
 
-from ._estimators import MODELS, make_estimator, param_grid
+from s2s_graph.constraints import Annotated, Interval, NonEmpty, Options, check_parameters
+
+from ._estimators import make_estimator, param_grid
 from ._skops import dump_model
 from .feature_subsets import feature_subsets
 from .fitted_model import FittedModel
@@ -20,12 +22,12 @@ def fit_stroke_model(
     relevance: Mapping[str, Any],
     fit: Mapping[str, Any],
     *,
-    model: str = "RF",
-    cv_folds: int = 5,
+    model: Annotated[str, Options(("RF",))] = "RF",
+    cv_folds: Annotated[int, Interval(2)] = 5,
     seed: int = 0,
-    n_jobs: int = 1,
-    rf_n_estimators: tuple[int, ...] = (100, 300),
-    rf_min_samples_leaf: tuple[int, ...] = (1, 3),
+    n_jobs: Annotated[int, Interval(1)] = 1,
+    rf_n_estimators: Annotated[tuple[int, ...], NonEmpty(), Interval(1)] = (100, 300),
+    rf_min_samples_leaf: Annotated[tuple[int, ...], NonEmpty(), Interval(1)] = (1, 3),
 ) -> FittedModel:
     """Fit the paper's chosen classifier (RF) on one element of the cross-fitting.
 
@@ -62,11 +64,10 @@ def fit_stroke_model(
     -------
     FittedModel
     """
-    if model != "RF":  # skops can store a forest safely; an XGBoost booster only as an opaque state
-        raise ValueError(f"expected model 'RF' (the ablation study also runs {MODELS[1:]}), got {model!r}")
+    check_parameters(fit_stroke_model, locals())
     n_sketches, n_folds = len(data.sketches), int(fit["n_folds"])
-    if n_folds < 2 or n_folds > n_sketches or cv_folds < 2:
-        raise ValueError(f"expected 2 <= n_folds <= {n_sketches} sketches and cv_folds >= 2, got {n_folds}, {cv_folds}")
+    if n_folds > n_sketches:
+        raise ValueError(f"expected n_folds <= {n_sketches} sketches, got {n_folds}")
     features = feature_subsets(relevance, order=data.names)[fit["subset"]]
     if not features:
         raise ValueError(f"expected retained features in subset {fit['subset']}, got none")

@@ -43,6 +43,7 @@ Choices the paper leaves open (each also stated where it is made):
 """
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator
 
 import numpy as np
@@ -50,6 +51,7 @@ from scipy.spatial import cKDTree
 
 from nodes.sketch.model import CANVAS_TYPES, Sketch
 from nodes.tolerance import ZERO_LENGTH
+from s2s_graph.constraints import Annotated, Interval, check_parameters
 
 from .feature_table import FEATURES, GEO, STY, FeatureTable
 
@@ -69,11 +71,11 @@ _PAIR_BUDGET = 4_000_000
 def stroke_features(
     sketch: Sketch,
     *,
-    colour_radius: float = 2.5,
-    rdp_epsilon: float = 0.5,
-    primseg_threshold: float = 0.5,
-    primseg_max_support: int = 10,
-    primseg_min_segment: float = 0.02,
+    colour_radius: Annotated[float, Interval(0, closed="neither")] = 2.5,
+    rdp_epsilon: Annotated[float, Interval(0)] = 0.5,
+    primseg_threshold: Annotated[float, Interval(0, math.pi, closed="left")] = 0.5,
+    primseg_max_support: Annotated[int, Interval(1, integer=True)] = 10,
+    primseg_min_segment: Annotated[float, Interval(0, 1, closed="left")] = 0.02,
 ) -> FeatureTable:
     """The paper's 11 features of every stroke of a sketch.
 
@@ -112,7 +114,7 @@ def stroke_features(
         without vertices, a non-positive inkWidth, an unknown canvas code or a singular
         canvas transform.
     """
-    _check_parameters(colour_radius, rdp_epsilon, primseg_threshold, primseg_max_support, primseg_min_segment)
+    check_parameters(stroke_features, locals())
     offsets, positions, width = _check_sketch(sketch)
     n = len(offsets) - 1
     missing = _absent_inputs(sketch)
@@ -198,26 +200,6 @@ def _absent_inputs(sketch: Sketch) -> list[str]:
 
 
 # --------------------------------------------------------------------------- validation
-
-
-def _real(value: object) -> bool:
-    """Whether *value* is a finite real number (bools excluded)."""
-    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool) \
-        and bool(np.isfinite(value))
-
-
-def _check_parameters(colour_radius: float, rdp_epsilon: float, threshold: float, max_support: int,
-                      min_segment: float) -> None:
-    if not (_real(colour_radius) and colour_radius > 0):
-        raise ValueError(f"expected colour_radius > 0, got {colour_radius!r}")
-    if not (_real(rdp_epsilon) and rdp_epsilon >= 0):
-        raise ValueError(f"expected rdp_epsilon >= 0, got {rdp_epsilon!r}")
-    if not (_real(threshold) and 0 <= threshold < np.pi):
-        raise ValueError(f"expected primseg_threshold in [0, pi) radians, got {threshold!r}")
-    if isinstance(max_support, bool) or not isinstance(max_support, (int, np.integer)) or max_support < 1:
-        raise ValueError(f"expected primseg_max_support an integer >= 1, got {max_support!r}")
-    if not (_real(min_segment) and 0 <= min_segment < 1):
-        raise ValueError(f"expected primseg_min_segment in [0, 1), got {min_segment!r}")
 
 
 def _check_shape(value: np.ndarray | None, shape: tuple[int, ...], name: str) -> None:

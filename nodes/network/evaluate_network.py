@@ -8,7 +8,11 @@ from scipy.spatial.distance import cdist
 from sklearn.metrics import adjusted_rand_score
 
 from nodes.sketch.model import SHAPE, Sketch
+from s2s_graph.constraints import Annotated, Interval, Options, check_parameters
 
+from ._splines import checked_splines
+from .curve_network import CurveNetwork
+from .drawing_imprecision import drawing_imprecision
 from .matching import (
     PolylineIndex,
     chains,
@@ -18,9 +22,6 @@ from .matching import (
     resample_polyline,
     sample_curve,
 )
-from ._splines import checked_splines
-from .curve_network import CurveNetwork
-from .drawing_imprecision import drawing_imprecision
 from .preprocessed_strokes import PreprocessedStrokes
 from .shape_clusters import ShapeClusters
 
@@ -37,9 +38,9 @@ def evaluate_network(
     strokes: PreprocessedStrokes,
     sketch: Sketch,
     *,
-    tau_scale: float = 2.0,
-    samples: int = 32,
-    tolerance: str = "ink",
+    tau_scale: Annotated[float, Interval(0, closed="neither")] = 2.0,
+    samples: Annotated[int, Interval(2, integer=True)] = 32,
+    tolerance: Annotated[str, Options(TOLERANCES)] = "ink",
 ) -> dict[str, Any]:
     """Shape clustering, junction, edge and deviation scores against the sketch's ground truth.
 
@@ -147,12 +148,7 @@ def evaluate_network(
         raise ValueError(f"expected a sketch with ground truth, got none (sketch {sketch.sketch_id})")
     if sketch.label is None:
         raise ValueError(f"expected a labelled sketch, got label None (sketch {sketch.sketch_id})")
-    if not (np.isfinite(tau_scale) and tau_scale > 0):
-        raise ValueError(f"expected tau_scale > 0, got {tau_scale}")
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
-        raise ValueError(f"expected an integer samples >= 2, got {samples!r}")
-    if tolerance not in TOLERANCES:
-        raise ValueError(f"expected tolerance one of {TOLERANCES}, got {tolerance!r}")
+    check_parameters(evaluate_network, locals())
     samples = int(samples)
     ink = np.asarray(sketch.ink_width, dtype=np.float64)
     if ink.size == 0 or not np.all(np.isfinite(ink) & (ink > 0)):

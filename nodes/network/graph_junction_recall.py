@@ -6,8 +6,10 @@ from typing import Any
 import numpy as np
 from scipy.spatial.distance import cdist
 
-from .matching import match_within
+from s2s_graph.constraints import Annotated, Interval, check_parameters
+
 from .curve_network import JUNCTION, CurveNetwork
+from .matching import match_within
 
 
 def graph_junction_recall(
@@ -15,8 +17,8 @@ def graph_junction_recall(
     graph_nodes: np.ndarray,
     graph_degree: np.ndarray,
     *,
-    radius: float = 0.02,
-    min_degree: int = 2,
+    radius: Annotated[float, Interval(0, closed="neither")] = 0.02,
+    min_degree: Annotated[int, Interval(1, integer=True)] = 2,
 ) -> dict[str, Any]:
     """How many of a reference graph's junctions the network has a node at.
 
@@ -56,10 +58,7 @@ def graph_junction_recall(
         raise ValueError(f"expected finite graph_nodes of shape (n, 3), got {nodes.shape}")
     if degree.shape != (len(nodes),):
         raise ValueError(f"expected graph_degree of shape ({len(nodes)},), got {degree.shape}")
-    if not (np.isfinite(radius) and radius > 0):
-        raise ValueError(f"expected radius > 0, got {radius}")
-    if isinstance(min_degree, bool) or not isinstance(min_degree, (int, np.integer)) or min_degree < 1:
-        raise ValueError(f"expected an integer min_degree >= 1, got {min_degree!r}")
+    check_parameters(graph_junction_recall, locals())
     reference = nodes[degree >= min_degree]
     positions = np.asarray(network.node_positions, dtype=np.float64).reshape(-1, 3)
     junctions = positions[np.asarray(network.node_kind) == JUNCTION]

@@ -13,6 +13,7 @@ from nodes.canvas.canvas_uv import canvas_uv
 from nodes.canvas.quantise import quantise
 from nodes.sketch.model import CANVAS_TYPES, NOISE, SCRIBBLE, SHAPE, GroundTruth, Sketch
 from s2s_graph.artifacts import Ragged
+from s2s_graph.constraints import Annotated, Interval, Options, check_parameters
 
 from ._drawing import DrawnStroke, draw_on_canvas, stratified_normal, stylus
 from .allocate_strokes import ShapeStroke, allocate_strokes
@@ -144,8 +145,8 @@ def _check(spec: Mapping[str, Any]) -> None:
             raise ValueError(f"expected a non-negative integer '{k}' count, got {spec[k]!r}")
 
 
-def simulate_sketch(spec: Mapping[str, Any], *, seed: int = 0, noise_scale: float = 1.0,
-                    noise_model: str = "paper") -> Sketch:
+def simulate_sketch(spec: Mapping[str, Any], *, seed: int = 0, noise_scale: Annotated[float, Interval(0)] = 1.0,
+                    noise_model: Annotated[str, Options(NOISE_MODELS)] = "paper") -> Sketch:
     """Simulate a designer drawing an architectural object in MR.Sketch, with ground truth.
 
     Parameters
@@ -172,10 +173,7 @@ def simulate_sketch(spec: Mapping[str, Any], *, seed: int = 0, noise_scale: floa
         Every field MR.Sketch records, labels, and the ground truth.
     """
     _check(spec)
-    if noise_scale < 0:
-        raise ValueError(f"expected noise_scale >= 0, got {noise_scale}")
-    if noise_model not in NOISE_MODELS:
-        raise ValueError(f"expected a noise model in {NOISE_MODELS}, got {noise_model!r}")
+    check_parameters(simulate_sketch, locals())
     style = participant_style(str(spec["participant"]), seed=seed, noise_model=noise_model)
     rng = np.random.default_rng([seed, zlib.crc32(str(spec["id"]).encode())])
     bp = _on_grid(ARCHETYPES[spec["archetype"]](rng, scale=float(spec["scale"]), complexity=int(spec.get("complexity", 1))))

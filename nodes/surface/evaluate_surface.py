@@ -9,6 +9,7 @@ from sklearn.metrics import adjusted_rand_score
 
 from nodes.network.matching import distance_to_polyline, f1, match_within
 from nodes.sketch.model import Sketch
+from s2s_graph.constraints import Annotated, Interval, Options, check_parameters
 
 from ._surface_distance import check_distance_parameters, scored_faces, surface_distance_scores
 from .patches import Patches
@@ -20,12 +21,12 @@ def evaluate_surface(
     scribbles: ScribbleClusters,
     sketch: Sketch,
     *,
-    tau_scale: float = 2.0,
-    boundary_share: float = 0.8,
+    tau_scale: Annotated[float, Interval(0, closed="neither")] = 2.0,
+    boundary_share: Annotated[float, Interval(0, 1, closed="right")] = 0.8,
     samples: int = 20000,
     fscore_fraction: float = 0.01,
     seed: int = 0,
-    faces: str = "marked",
+    faces: Annotated[str, Options(("marked", "all"))] = "marked",
     distance: str = "mesh",
 ) -> dict[str, Any]:
     """Score one sketch's surface against its ground truth.
@@ -103,13 +104,8 @@ def evaluate_surface(
     gt = sketch.ground_truth
     if gt is None:
         raise ValueError(f"sketch {sketch.sketch_id}: expected a ground truth to score against, got none")
-    if not (np.isfinite(tau_scale) and tau_scale > 0):
-        raise ValueError(f"expected tau_scale > 0, got {tau_scale}")
-    if not (0 < boundary_share <= 1):
-        raise ValueError(f"expected boundary_share in (0, 1], got {boundary_share}")
+    check_parameters(evaluate_surface, locals())
     check_distance_parameters(samples, fscore_fraction, distance)
-    if faces not in ("marked", "all"):
-        raise ValueError(f"expected faces in ('marked', 'all'), got {faces!r}")
     tau = tau_scale * float(np.median(sketch.ink_width))
     stroke_face = np.asarray(gt.stroke_face, np.int64)
     n_all = len(gt.face_cycles)

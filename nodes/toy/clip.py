@@ -2,8 +2,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from s2s_graph.constraints import Annotated, Interval, check_parameters
 
-def clip(signal: np.ndarray, *, max_abs: float = 100.0) -> np.ndarray:
+
+def clip(signal: np.ndarray, *, max_abs: Annotated[float, Interval(0, closed="neither")] = 100.0) -> np.ndarray:
     """Clip a signal to ``[-max_abs, max_abs]``.
 
     Parameters
@@ -13,6 +15,5 @@ def clip(signal: np.ndarray, *, max_abs: float = 100.0) -> np.ndarray:
     max_abs : float
         Bound; larger than every sample leaves the signal byte-identical.
     """
-    if max_abs <= 0:
-        raise ValueError(f"expected max_abs > 0, got {max_abs}")
+    check_parameters(clip, locals())
     return np.clip(signal, -max_abs, max_abs)

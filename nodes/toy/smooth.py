@@ -4,8 +4,10 @@ import time
 
 import numpy as np
 
+from s2s_graph.constraints import Annotated, Interval, check_parameters
 
-def smooth(signal: np.ndarray, *, window: int = 5, delay_s: float = 0.0) -> np.ndarray:
+
+def smooth(signal: np.ndarray, *, window: Annotated[int, Interval(1)] = 5, delay_s: float = 0.0) -> np.ndarray:
     """Moving average with edge padding.
 
     Parameters
@@ -17,8 +19,7 @@ def smooth(signal: np.ndarray, *, window: int = 5, delay_s: float = 0.0) -> np.n
     delay_s : float
         Seconds to wait first (makes runs slow enough to interrupt in tests).
     """
-    if window < 1:
-        raise ValueError(f"expected window >= 1, got {window}")
+    check_parameters(smooth, locals())
     if delay_s > 0:
         time.sleep(delay_s)
     padded = np.pad(signal, (window // 2, window - 1 - window // 2), mode="edge")

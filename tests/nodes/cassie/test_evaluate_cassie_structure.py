@@ -217,7 +217,7 @@ SQUARE_NET = _network(CORNERS, [[0, 1], [1, 2], [2, 3], [3, 0]])
 
 
 @pytest.mark.parametrize("kwargs, graph, raw, patches, match", [
-    ({"radius": 0.0}, _graph(), None, NO_PATCHES, r"expected radius > 0 metres, got 0.0"),
+    ({"radius": 0.0}, _graph(), None, NO_PATCHES, r"expected radius > 0, got 0.0"),
     ({"radius": float("nan")}, _graph(), None, NO_PATCHES, r"expected radius > 0"),
     ({"min_jaccard": 0.0}, _graph(), None, NO_PATCHES, r"expected min_jaccard in \(0, 1\], got 0.0"),
     ({"min_jaccard": 1.5}, _graph(), None, NO_PATCHES, r"expected min_jaccard in \(0, 1\], got 1.5"),

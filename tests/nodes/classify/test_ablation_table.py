@@ -76,9 +76,11 @@ def test_the_table_rejects_results_of_two_seeds(tables, relevance):
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        ({"protocols": ("kfold",)}, "expected protocols from"),
-        ({"models": ("SVM",)}, "models from"),
-        ({"rf_n_estimators": ()}, "at least one value for rf_n_estimators"),
+        ({"protocols": ("kfold",)}, r"expected protocols in \('stroke_split', 'sketch_split'\) for every element"),
+        ({"protocols": ()}, "expected protocols to hold at least one value, got ()"),
+        ({"models": ("SVM",)}, r"expected models in \('RF', 'XGBRF'\) for every element, got \('SVM',\)"),
+        ({"rf_n_estimators": ()}, "expected rf_n_estimators to hold at least one value"),
+        ({"xgbrf_max_depth": (0, 3)}, r"expected xgbrf_max_depth >= 1 for every element, got \(0, 3\)"),
     ],
 )
 def test_listing_rejects(kwargs, match):
@@ -89,9 +91,10 @@ def test_listing_rejects(kwargs, match):
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        ({"test_size": 1.0}, "0 < test_size < 1"),
-        ({"cv_folds": 1}, "cv_folds >= 2"),
-        ({"n_jobs": 0}, "n_jobs >= 1"),
+        ({"test_size": 1.0}, r"expected test_size in \(0, 1\), got 1.0"),
+        ({"test_size": float("nan")}, r"expected test_size in \(0, 1\), got nan"),
+        ({"cv_folds": 1}, "expected cv_folds >= 2, got 1"),
+        ({"n_jobs": 0}, "expected n_jobs >= 1, got 0"),
     ],
 )
 def test_configuration_rejects(tables, relevance, kwargs, match):

@@ -99,9 +99,9 @@ def test_one_element_per_fold_and_final_model_of_each_subset():
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        ({"subset": "ALL"}, "expected subset in"),
+        ({"subset": "ALL"}, r"expected subset in \('GEO\|STY', 'GEO', 'STY', 'GEO&STY'\), got 'ALL'"),
         ({"fallback_subset": "geo"}, "expected fallback_subset in"),
-        ({"n_folds": 1}, "2 <= n_folds"),
+        ({"n_folds": 1}, "expected n_folds >= 2, got 1"),
     ],
 )
 def test_listing_rejects(kwargs, match):
@@ -112,9 +112,10 @@ def test_listing_rejects(kwargs, match):
 @pytest.mark.parametrize(
     "kwargs, fit, match",
     [
-        ({"model": "XGBRF"}, {}, "expected model 'RF'"),
-        ({}, {"n_folds": 7}, "n_folds <= 6 sketches"),
-        ({"cv_folds": 1}, {}, "cv_folds >= 2"),
+        ({"model": "XGBRF"}, {}, r"expected model in \(.RF.,\), got .XGBRF."),
+        ({}, {"n_folds": 7}, "expected n_folds <= 6 sketches, got 7"),
+        ({"cv_folds": 1}, {}, "expected cv_folds >= 2, got 1"),
+        ({"rf_min_samples_leaf": ()}, {}, "expected rf_min_samples_leaf to hold at least one value"),
     ],
 )
 def test_fit_rejects(tables, relevance, kwargs, fit, match):

@@ -457,9 +457,9 @@ def test_sketch_without_ground_truth_raises():
 @pytest.mark.parametrize(("kwargs", "match"), [
     ({"tau_scale": 0.0}, "tau_scale > 0"),
     ({"tau_scale": float("nan")}, "tau_scale > 0"),
-    ({"samples": 1}, "samples >= 2"),
-    ({"samples": 2.5}, "samples >= 2"),
-    ({"tolerance": "width"}, "tolerance one of"),
+    ({"samples": 1}, "expected samples an integer >= 2"),
+    ({"samples": 2.5}, "expected samples an integer >= 2"),
+    ({"tolerance": "width"}, r"expected tolerance in \(.ink., .imprecision.\), got .width."),
 ])
 def test_invalid_parameters_raise(kwargs, match):
     with pytest.raises(ValueError, match=match):

@@ -44,7 +44,7 @@ def test_matching_is_one_to_one():
     (np.zeros((2, 2)), np.array([2, 2]), {}, r"expected finite graph_nodes of shape \(n, 3\)"),
     (np.zeros((2, 3)), np.array([2]), {}, r"expected graph_degree of shape \(2,\)"),
     (np.zeros((2, 3)), np.array([2, 2]), {"radius": 0.0}, "expected radius > 0"),
-    (np.zeros((2, 3)), np.array([2, 2]), {"min_degree": 0}, "expected an integer min_degree >= 1"),
+    (np.zeros((2, 3)), np.array([2, 2]), {"min_degree": 0}, "expected min_degree an integer >= 1, got 0"),
 ])
 def test_invalid_inputs(nodes, degree, kwargs, match):
     net = _network([[0, 0, 0], [1, 0, 0]], [FREE_END, FREE_END])

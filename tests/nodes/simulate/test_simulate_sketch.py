@@ -139,10 +139,10 @@ def test_the_real_noise_model_keeps_the_counts_is_deterministic_and_deviates_mor
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        ({"noise_model": "noisy"}, "expected a noise model in"),
-        ({"noise_model": "Real"}, "expected a noise model in"),
-        ({"noise_model": ""}, "expected a noise model in"),
-        ({"noise_model": None}, "expected a noise model in"),
+        ({"noise_model": "noisy"}, r"expected noise_model in \(.paper., .real.\), got"),
+        ({"noise_model": "Real"}, r"expected noise_model in \(.paper., .real.\), got"),
+        ({"noise_model": ""}, r"expected noise_model in \(.paper., .real.\), got"),
+        ({"noise_model": None}, r"expected noise_model in \(.paper., .real.\), got"),
         ({"noise_scale": -1.0}, "expected noise_scale >= 0"),
     ],
 )

@@ -12,6 +12,7 @@ from scipy.spatial import cKDTree
 
 from nodes.sketch.model import Sketch
 from s2s_graph.artifacts import Ragged
+from s2s_graph.constraints import Annotated, Interval, check_parameters
 
 from .intended_curves import CASSIE_GRAPH, IntendedCurves
 from .polylines import arc_length, orient_like
@@ -25,10 +26,10 @@ def cassie_intended_curves(
     sketch: Sketch,
     graph: bytes,
     *,
-    overlap_tolerance: float = 0.01,
-    overlap_share: float = 0.5,
-    continuation_angle: float = np.pi / 6,
-    samples_per_piece: int = 16,
+    overlap_tolerance: Annotated[float, Interval(0, closed="neither")] = 0.01,
+    overlap_share: Annotated[float, Interval(0, 1, closed="right")] = 0.5,
+    continuation_angle: Annotated[float, Interval(0, np.pi, closed="left")] = np.pi / 6,
+    samples_per_piece: Annotated[int, Interval(2, integer=True)] = 16,
 ) -> IntendedCurves:
     """Each stroke's CASSIE graph segments as its intended curves, over-sketched segments as one curve.
 
@@ -77,11 +78,7 @@ def cassie_intended_curves(
     ValueError
         A graph that is not CASSIE's JSON, unknown node or segment ids, or invalid parameters.
     """
-    if not (overlap_tolerance > 0 and 0 < overlap_share <= 1 and 0 <= continuation_angle < np.pi
-            and int(samples_per_piece) == samples_per_piece and samples_per_piece >= 2):
-        raise ValueError(f"expected overlap_tolerance > 0, overlap_share in (0, 1], continuation_angle in [0, π), "
-                         f"samples_per_piece >= 2, got {overlap_tolerance}, {overlap_share}, {continuation_angle}, "
-                         f"{samples_per_piece}")
+    check_parameters(cassie_intended_curves, locals())
     segments, segment_nodes, segment_stroke, positions, stroke_segments = _parse(sketch.sketch_id, graph,
                                                                                  int(samples_per_piece))
     if not segments:

@@ -8,6 +8,7 @@ import numpy as np
 from scipy.interpolate import make_lsq_spline
 
 from nodes.sketch.model import Sketch
+from s2s_graph.constraints import Annotated, Interval, check_parameters
 
 from .intended_curves import IntendedCurves
 from .polylines import arc_length, project_onto_polyline
@@ -111,13 +112,13 @@ def stroke_statistics(
     sketch: Sketch,
     intended: IntendedCurves,
     *,
-    reach: float = 0.25,
-    hook_window: float = 0.1,
-    hook_angle: float = np.pi / 2,
-    hook_min_chord: float = 0.01,
-    junction_snap: float = 1e-3,
-    fit_control_points: int = 4,
-    fit_samples: int = 128,
+    reach: Annotated[float, Interval(0, closed="neither")] = 0.25,
+    hook_window: Annotated[float, Interval(0, 0.5, closed="neither")] = 0.1,
+    hook_angle: Annotated[float, Interval(0, np.pi, closed="neither")] = np.pi / 2,
+    hook_min_chord: Annotated[float, Interval(0)] = 0.01,
+    junction_snap: Annotated[float, Interval(0, closed="neither")] = 1e-3,
+    fit_control_points: Annotated[int, Interval(4, integer=True)] = 4,
+    fit_samples: Annotated[int, Interval(2, integer=True)] = 128,
 ) -> StrokeStatistics:
     """Measure every stroke that draws an intended curve, with scale-free ratios only.
 
@@ -185,12 +186,9 @@ def stroke_statistics(
     ValueError
         Intended curves of other strokes, or parameters out of range.
     """
-    if not (reach > 0 and 0 < hook_window < 0.5 and 0 < hook_angle < np.pi and 0 <= hook_min_chord < hook_window
-            and junction_snap > 0 and fit_control_points >= 4 and fit_samples >= 2):
-        raise ValueError(f"expected reach > 0, hook_window in (0, 0.5), hook_angle in (0, π), hook_min_chord in "
-                         f"[0, hook_window), junction_snap > 0, fit_control_points >= 4, fit_samples >= 2, got "
-                         f"{reach}, {hook_window}, {hook_angle}, {hook_min_chord}, {junction_snap}, "
-                         f"{fit_control_points}, {fit_samples}")
+    check_parameters(stroke_statistics, locals())
+    if hook_min_chord >= hook_window:  # a range that depends on another parameter
+        raise ValueError(f"expected hook_min_chord < hook_window = {hook_window}, got {hook_min_chord}")
     if not np.array_equal(np.asarray(intended.stroke_id), np.asarray(sketch.stroke_id)):
         raise ValueError(f"expected intended curves of the {sketch.n_strokes} strokes of sketch {sketch.sketch_id}, "
                          f"got {intended.n_strokes} strokes of {intended.sketch_id} with other ids")

@@ -9,10 +9,11 @@ from scipy.spatial import cKDTree
 
 from nodes.network.curve_network import CurveNetwork
 from nodes.sketch.model import Sketch
+from s2s_graph.constraints import Annotated, Interval, check_parameters
 
 
-def sample_coverage(sketch: Sketch, network: CurveNetwork, *, radius: float = 0.01,
-                    samples_per_radius: float = 8.0) -> dict[str, Any]:
+def sample_coverage(sketch: Sketch, network: CurveNetwork, *, radius: Annotated[float, Interval(0, closed="neither")] = 0.01,
+                    samples_per_radius: Annotated[float, Interval(0, closed="neither")] = 8.0) -> dict[str, Any]:
     """Distance of every stroke sample of *sketch* to the nearest curve of *network*.
 
     On a clean input (a curve network drawn as strokes) every sample should lie on a curve;
@@ -60,8 +61,7 @@ def sample_coverage(sketch: Sketch, network: CurveNetwork, *, radius: float = 0.
     >>> cover["share_within"], round(cover["max_distance"], 4)
     (1.0, 0.005)
     """
-    if not (radius > 0 and samples_per_radius > 0):
-        raise ValueError(f"expected radius > 0 and samples_per_radius > 0, got {radius} and {samples_per_radius}")
+    check_parameters(sample_coverage, locals())
     points = np.asarray(sketch.positions, np.float64)
     if len(network.curve_nodes) == 0:
         distance = np.full(len(points), np.inf)

@@ -10,10 +10,11 @@ from nodes.identity.unit_cases import UNIT_CASES
 from nodes.network.curve_network import CurveNetwork
 from nodes.network.matching import PolylineIndex, sample_curve
 from nodes.sketch.model import Sketch
+from s2s_graph.constraints import Annotated, Interval, check_parameters
 
 
-def unit_case_check(sketch: Sketch, network: CurveNetwork, *, max_deviation: float = 0.5,
-                    samples_per_width: float = 16.0) -> dict[str, Any]:
+def unit_case_check(sketch: Sketch, network: CurveNetwork, *, max_deviation: Annotated[float, Interval(0, closed="neither")] = 0.5,
+                    samples_per_width: Annotated[float, Interval(0, closed="neither")] = 16.0) -> dict[str, Any]:
     """The network of a hand-made case against what the case is: counts, deviation, pass / fail.
 
     The case is the sketch's id (as :func:`~nodes.identity.unit_cases.unit_case_sketch` names
@@ -68,9 +69,7 @@ def unit_case_check(sketch: Sketch, network: CurveNetwork, *, max_deviation: flo
     """
     if sketch.sketch_id not in UNIT_CASES:
         raise ValueError(f"expected a sketch of a case in {sorted(UNIT_CASES)}, got {sketch.sketch_id!r}")
-    if not (max_deviation > 0 and samples_per_width > 0):
-        raise ValueError(f"expected max_deviation > 0 and samples_per_width > 0, got {max_deviation} and "
-                         f"{samples_per_width}")
+    check_parameters(unit_case_check, locals())
     width = float(np.median(sketch.ink_width))
     curve_nodes = np.asarray(network.curve_nodes, np.int64).reshape(-1, 2)
     degree = np.bincount(curve_nodes.ravel(), minlength=len(network.node_positions))

@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from nodes.sketch.model import SHAPE, Sketch
+from s2s_graph.constraints import Annotated, Interval, check_parameters
 
 #: Every case :func:`unit_case_sketch` draws, with the curves, the junctions (nodes where
 #: three or more curve ends meet) and the free ends (nodes of one curve end) a reconstruction
@@ -18,7 +19,7 @@ UNIT_CASES: dict[str, dict[str, int]] = {
 }
 
 
-def unit_case_sketch(name: str, *, width: float = 0.01, step: float = 0.25) -> Sketch:
+def unit_case_sketch(name: str, *, width: Annotated[float, Interval(0, closed="neither")] = 0.01, step: Annotated[float, Interval(0, closed="neither")] = 0.25) -> Sketch:
     """One hand-made case of :data:`UNIT_CASES` drawn as exact Shape strokes.
 
     * ``rounded_rectangle``: 2 m × 0.5 m, corners of radius 0.1 m, one closed stroke;
@@ -55,8 +56,7 @@ def unit_case_sketch(name: str, *, width: float = 0.01, step: float = 0.25) -> S
     """
     if name not in UNIT_CASES:
         raise ValueError(f"expected a case in {sorted(UNIT_CASES)}, got {name!r}")
-    if not (width > 0 and step > 0):
-        raise ValueError(f"expected width > 0 and step > 0, got {width} and {step}")
+    check_parameters(unit_case_sketch, locals())
     h = width * step
     strokes = {"rounded_rectangle": lambda: [_rounded_rectangle(2.0, 0.5, 0.1, h)],
                "s_curve": lambda: [_s_curve(0.3, h)], "circle": lambda: [_circle(0.5, h)],

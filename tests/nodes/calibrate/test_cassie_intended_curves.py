@@ -117,10 +117,15 @@ def test_invalid_graphs(data, match):
         cassie_intended_curves(sketch(), data)
 
 
-@pytest.mark.parametrize("params", [
-    {"overlap_tolerance": 0.0}, {"overlap_share": 0.0}, {"overlap_share": 1.5}, {"continuation_angle": np.pi},
-    {"continuation_angle": -0.1}, {"samples_per_piece": 1}, {"samples_per_piece": 2.5},
+@pytest.mark.parametrize("params, match", [
+    ({"overlap_tolerance": 0.0}, "expected overlap_tolerance > 0, got 0.0"),
+    ({"overlap_share": 0.0}, r"expected overlap_share in \(0, 1\], got 0.0"),
+    ({"overlap_share": 1.5}, r"expected overlap_share in \(0, 1\], got 1.5"),
+    ({"continuation_angle": np.pi}, r"expected continuation_angle in \[0, 3.14159\), got 3.14159"),
+    ({"continuation_angle": -0.1}, r"expected continuation_angle in \[0, 3.14159\), got -0.1"),
+    ({"samples_per_piece": 1}, "expected samples_per_piece an integer >= 2, got 1"),
+    ({"samples_per_piece": 2.5}, "expected samples_per_piece an integer >= 2, got 2.5"),
 ])
-def test_invalid_parameters(params):
-    with pytest.raises(ValueError, match="expected overlap_tolerance > 0"):
+def test_invalid_parameters(params, match):
+    with pytest.raises(ValueError, match=match):
         cassie_intended_curves(sketch(), json.dumps(graph()).encode(), **params)

@@ -202,11 +202,11 @@ def test_statistics_are_deterministic_and_round_trip(tmp_path):
     ({"hook_window": 0.0}, "hook_window in"),
     ({"hook_angle": 0.0}, "hook_angle in"),
     ({"hook_angle": np.pi}, "hook_angle in"),
-    ({"hook_min_chord": 0.1}, "hook_min_chord in"),
-    ({"hook_min_chord": -0.01}, "hook_min_chord in"),
+    ({"hook_min_chord": 0.1}, "expected hook_min_chord < hook_window = 0.1, got 0.1"),
+    ({"hook_min_chord": -0.01}, "expected hook_min_chord >= 0, got -0.01"),
     ({"junction_snap": 0.0}, "junction_snap > 0"),
-    ({"fit_control_points": 3}, "fit_control_points >= 4"),
-    ({"fit_samples": 1}, "fit_samples >= 2"),
+    ({"fit_control_points": 3}, "expected fit_control_points an integer >= 4, got 3"),
+    ({"fit_samples": 1}, "expected fit_samples an integer >= 2, got 1"),
 ])
 def test_invalid_parameters(params, match):
     with pytest.raises(ValueError, match=match):

@@ -73,8 +73,8 @@ def test_a_closed_circle_has_no_free_ends():
 
 @pytest.mark.parametrize("sketch_name, kwargs, match", [
     ("renamed", {}, r"expected a sketch of a case in \[.*\], got 'renamed'"),
-    ("circle", {"max_deviation": 0.0}, "expected max_deviation > 0 and samples_per_width > 0"),
-    ("circle", {"samples_per_width": -1.0}, "expected max_deviation > 0 and samples_per_width > 0"),
+    ("circle", {"max_deviation": 0.0}, "expected max_deviation > 0, got 0.0"),
+    ("circle", {"samples_per_width": -1.0}, "expected samples_per_width > 0, got -1.0"),
 ])
 def test_invalid_inputs(sketch_name, kwargs, match):
     import dataclasses

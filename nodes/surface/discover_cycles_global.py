@@ -26,6 +26,7 @@ def discover_cycles_global(
     max_offset: float = 0.35,
     spacing: float = 4.0,
     max_segments: int = 16,
+    ring_strokes: int = 2,
 ) -> FaceCycles:
     """The faces of the whole curve network, found from its graph alone.
 
@@ -45,6 +46,11 @@ def discover_cycles_global(
        curve), unless a face already kept lies in the candidate's polygon (its centre
        projects inside, within ``max_offset`` × √area of the candidate's plane): that is
        the outline round faces already found, not a new face.
+    4. **Rings** (``ring_strokes`` > 0): a simple cycle (at most ``max_chains`` chains)
+       made of every curve of at most ``ring_strokes`` strokes is a face, whatever the
+       capacity: a ring drawn on its own in one or a few strokes (a cross-section, a rim)
+       that curves drawn later cross, which splits it into several chains, is still the
+       closed ring of step 1.
 
     Parameters
     ----------
@@ -63,6 +69,8 @@ def discover_cycles_global(
         Curve sample spacing, inkWidths (for the geometric tests).
     max_segments : int
         Most segments per sampled curve.
+    ring_strokes : int
+        Most strokes of a ring (step 4); 0 leaves rings crossed by other curves out.
 
     Returns
     -------
@@ -74,6 +82,8 @@ def discover_cycles_global(
     for name, value in (("max_chains", max_chains), ("max_cycles", max_cycles)):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
             raise ValueError(f"expected an integer {name} >= 1, got {value!r}")
+    if isinstance(ring_strokes, bool) or not isinstance(ring_strokes, (int, np.integer)) or ring_strokes < 0:
+        raise ValueError(f"expected an integer ring_strokes >= 0, got {ring_strokes!r}")
     if not (np.isfinite(max_offset) and max_offset >= 0):
         raise ValueError(f"expected max_offset >= 0, got {max_offset}")
     if network.n_curves == 0:
@@ -111,33 +121,62 @@ def discover_cycles_global(
     basis_chains = sorted((sorted(ks) for ks in basis_chains),
                           key=lambda ks: (round(float(chain_length[ks].sum()), 12), ks))
     faces += [_walk(chains, ks) for ks in basis_chains]
+    candidates = chain_cycles(chains, max_chains=max_chains, max_cycles=max_cycles) if complete or ring_strokes else []
+    candidates.sort(key=lambda cf: (round(float(length[cf[0]].sum()), 12), cf[0].tolist()))
     if complete:
-        used = np.zeros(len(chains), np.int64)
-        chain_of_curve = np.empty(network.n_curves, np.int64)
-        for k, chain in enumerate(chains):
-            chain_of_curve[list(chain.curves)] = k
-        for curves, _ in faces:
-            used[np.unique(chain_of_curve[curves])] += 1
-        centres = [cycle_polygon(polylines, c, f)[0].mean(axis=0) for c, f in faces]
-        known = {frozenset(c.tolist()) for c, _ in faces}
-        candidates = chain_cycles(chains, max_chains=max_chains, max_cycles=max_cycles)
-        candidates.sort(key=lambda cf: (round(float(length[cf[0]].sum()), 12), cf[0].tolist()))
-        for curves, flags in candidates:
-            ks = np.unique(chain_of_curve[curves])
-            if frozenset(curves.tolist()) in known or np.any(used[ks] >= capacity):
-                continue
-            polygon, _ = cycle_polygon(polylines, curves, flags)
-            plane = cycle_plane(polygon)
-            if plane.area <= 0:
-                continue
-            _, height = plane.project(np.array(centres))
-            if np.any(plane.contains(np.array(centres)) & (np.abs(height) <= max_offset * np.sqrt(plane.area))):
-                continue
-            faces.append((curves, flags))
-            known.add(frozenset(curves.tolist()))
-            centres.append(polygon.mean(axis=0))
-            used[ks] += 1
+        _complete(faces, candidates, chains, polylines, capacity, max_offset, network.n_curves)
+    if ring_strokes:
+        faces += _rings(faces, candidates, network, ring_strokes)
     return _faces(faces, [float(length[c].sum()) for c, _ in faces])
+
+
+def _complete(faces: list[tuple[np.ndarray, np.ndarray]], candidates: list[tuple[np.ndarray, np.ndarray]],
+              chains: list[Chain], polylines: list[np.ndarray], capacity: int, max_offset: float,
+              n_curves: int) -> None:
+    """Step 3: append to *faces* the *candidates* (shortest first) a cycle basis misses."""
+    used = np.zeros(len(chains), np.int64)
+    chain_of_curve = np.empty(n_curves, np.int64)
+    for k, chain in enumerate(chains):
+        chain_of_curve[list(chain.curves)] = k
+    for curves, _ in faces:
+        used[np.unique(chain_of_curve[curves])] += 1
+    centres = [cycle_polygon(polylines, c, f)[0].mean(axis=0) for c, f in faces]
+    known = {frozenset(c.tolist()) for c, _ in faces}
+    for curves, flags in candidates:
+        ks = np.unique(chain_of_curve[curves])
+        if frozenset(curves.tolist()) in known or np.any(used[ks] >= capacity):
+            continue
+        polygon, _ = cycle_polygon(polylines, curves, flags)
+        plane = cycle_plane(polygon)
+        if plane.area <= 0:
+            continue
+        _, height = plane.project(np.array(centres))
+        if np.any(plane.contains(np.array(centres)) & (np.abs(height) <= max_offset * np.sqrt(plane.area))):
+            continue
+        faces.append((curves, flags))
+        known.add(frozenset(curves.tolist()))
+        centres.append(polygon.mean(axis=0))
+        used[ks] += 1
+
+
+def _rings(faces: list[tuple[np.ndarray, np.ndarray]], candidates: list[tuple[np.ndarray, np.ndarray]],
+           network: CurveNetwork, ring_strokes: int) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Step 4: the *candidates* not among *faces* made of every curve of at most *ring_strokes* strokes."""
+    curves_of: dict[int, set[int]] = {}
+    for c in range(network.n_curves):
+        for stroke in network.strokes[c]:
+            curves_of.setdefault(int(stroke), set()).add(c)
+    known = {frozenset(c.tolist()) for c, _ in faces}
+    rings = []
+    for curves, flags in candidates:
+        strokes = {int(s) for c in curves for s in network.strokes[c]}
+        cycle = frozenset(curves.tolist())
+        if len(strokes) > ring_strokes or cycle in known:
+            continue
+        if set().union(*(curves_of[s] for s in strokes)) == cycle:
+            rings.append((curves, flags))
+            known.add(cycle)
+    return rings
 
 
 def _ordered(graph: nx.Graph, cycles: list[list[Any]]) -> list[list[Any]]:

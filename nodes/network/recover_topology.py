@@ -52,12 +52,12 @@ def recover_topology(
     reach_angle: float = np.pi / 2,
     reach_parallel: float = np.pi / 6,
     corner_hook_length: float = 6.0,
-    split_merge_scale: float = 1.0,
+    split_merge_scale: float = 0.5,
     junction_loop_scale: float = 3.0,
     link_scale: float = 0.0,
     max_fit_error: float = 0.25,
     max_control_points: int = 64,
-    max_pair_connections: int = 1,
+    max_pair_connections: int = 2,
     pair_separation: float = 4.0,
 ) -> CurveNetwork:
     """Join curves that nearly meet at junctions, split curves at T-junctions, refit them.
@@ -69,8 +69,8 @@ def recover_topology(
     between their samples (the paper's d_ij). One KD-tree over all samples, tagged by
     curve, lists the sample pairs within ``radius_scale × max(w)``; pairs of one curve are
     dropped, the rest kept when closer than ``r_ij = radius_scale × min(w_i, w_j)``, and the
-    closest pair of samples per curve pair is its connection (at most one per pair, as in
-    the paper; ties go to the lower sample index). A curve is never connected to itself.
+    closest pair of samples per curve pair is its connection (ties go to the lower sample
+    index; with ``max_pair_connections=1`` at most one per pair, as in the paper). A curve is never connected to itself.
     With ``max_pair_connections`` > 1 a curve pair that meets at several places keeps up to
     that many connections, one per place: the sample pairs within the radius split into
     contacts (runs of consecutive samples on either curve, linked by their close pairs), and
@@ -230,9 +230,12 @@ def recover_topology(
         a clean stroke's curve stays within half a width of it.
     max_control_points : int, default 64
         Most control points of an output curve (>= ``n_control_points``).
-    max_pair_connections : int, default 1
+    max_pair_connections : int, default 2
         Most connections between one pair of curves, >= 1 (see **Connections**; 1: the
-        paper's one per pair).
+        paper's one per pair). Our choice: people's strokes drawn along each other cross
+        more than once, and a cycle closed between two such crossings is lost with one;
+        measured against 1, 3 and 4 on the CASSIE tuning sketches (3 and 4 gave what 2
+        gives) and on the simulated dataset.
     pair_separation : float, default 4.0
         Least arc length between two connections of one curve pair along each of the two
         curves, × that curve's width, >= 0 (used when ``max_pair_connections`` > 1).
@@ -272,11 +275,13 @@ def recover_topology(
     reach_parallel : float, default π / 6
         Least angle between the end's tangent and the reached curve's, radians in
         [0, π / 2] (0: no test).
-    split_merge_scale : float, default 1.0
+    split_merge_scale : float, default 0.5
         Split points on one curve closer than this × its width (arc length) are one, >= 0.
         Our choice: the ends of two curves meeting a curve that far apart touch under the ink;
         farther apart they are two junctions, as where a curve crosses two others drawn close
         together (the connection radius, 1.5, merged such junctions in real sketches).
+        Measured against 0, 0.25, 0.75 and 1 on the CASSIE tuning sketches and the
+        simulated dataset.
     junction_loop_scale : float, default 3.0
         Pieces that start and end at one junction and are shorter than this × their width
         are left out (see **Junction loops**), >= 0 (0: never). Our choice: most such loops in

@@ -367,6 +367,16 @@ def test_a_curve_crossing_two_curves_1_3_widths_apart_gets_two_junctions():
     assert merged.n_curves == 6 and sorted(_degree(merged).tolist()) == [1] * 6 + [6]
 
 
+@pytest.mark.parametrize(("scale", "junction_degrees"), [(None, [4, 4]), (0.5, [4, 4]), (1.0, [6])])
+def test_split_points_three_quarters_of_a_width_apart_are_two_junctions_by_default(scale, junction_degrees):
+    # the crossers pass 0.7 W above and below the host, 0.75 W apart along it (1.6 W from each other)
+    lines = [_seg([-0.1, 0, 0], [0.1, 0, 0]), _seg([0, -0.1, 0.7 * W], [0, 0.1, 0.7 * W]),
+             _seg([0.75 * W, -0.1, -0.7 * W], [0.75 * W, 0.1, -0.7 * W])]
+    net = recover_topology(_curves(lines), **({} if scale is None else {"split_merge_scale": scale}))
+    assert sorted(_degree(net).tolist()) == [1] * 6 + junction_degrees
+    _assert_ends_on_nodes(net)
+
+
 def _two_ends_landing_two_widths_apart() -> EdgeCurves:
     """A bar, and two strokes meant to meet it at one point whose ends land on it 2 widths apart."""
     return _curves([_seg([-0.2, 0, 0], [0.2, 0, 0]), _seg([-0.1, 0.1, 0], [-W, 0.5 * W, 0]),
@@ -455,12 +465,14 @@ def _shallow_double_crossing() -> list[np.ndarray]:
     return [_seg([-0.2, 0, 0], [0.2, 0, 0]), arc]
 
 
-def test_by_default_a_curve_pair_crossing_twice_keeps_one_connection():
-    net = recover_topology(_curves(_shallow_double_crossing()))
+def test_with_the_papers_one_connection_a_curve_pair_crossing_twice_keeps_one():
+    net = recover_topology(_curves(_shallow_double_crossing()), max_pair_connections=1)
     assert net.n_curves == 4 and sorted(_degree(net).tolist()) == [1] * 4 + [4]
 
 
-def test_a_curve_pair_crossing_twice_gets_a_junction_at_each_crossing_with_max_pair_connections():
+def test_a_curve_pair_crossing_twice_gets_a_junction_at_each_crossing_by_default():
+    net = recover_topology(_curves(_shallow_double_crossing()))
+    assert net.n_curves == 6 and sorted(_degree(net).tolist()) == [1] * 4 + [4, 4]
     net = recover_topology(_curves(_shallow_double_crossing()), max_pair_connections=2)
     assert net.n_curves == 6 and sorted(_degree(net).tolist()) == [1] * 4 + [4, 4]
     junctions = net.node_positions[net.node_kind == JUNCTION]
@@ -589,14 +601,16 @@ def test_deterministic_and_does_not_mutate_its_input():
 
 def _crossing_pair_over_a_line() -> list[np.ndarray]:
     """A line along x crossed at x = ∓4 mm (8 mm = 1.6 W apart) by two lines that cross each
-    other 2 mm above it: the three connections make one junction holding both splits of the line."""
+    other 2 mm above it: with split points within a width merged, the three connections make one
+    junction holding both splits of the line."""
     return [_seg([-0.2, 0, 0], [0.2, 0, 0]), _seg([-0.204, -0.1, 0], [0.196, 0.1, 0]),
             _seg([0.204, -0.1, 0], [-0.196, 0.1, 0])]
 
 
 @pytest.mark.parametrize(("scale", "loops"), [(0.0, 1), (1.0, 1), (3.0, 0)])
 def test_a_piece_looping_at_one_junction_is_left_out_when_shorter_than_junction_loop_scale(scale, loops):
-    net = recover_topology(_curves(_crossing_pair_over_a_line()), junction_loop_scale=scale)
+    # split points within a width merged, so both splits of the line land in one junction
+    net = recover_topology(_curves(_crossing_pair_over_a_line()), junction_loop_scale=scale, split_merge_scale=1.0)
     own_loops = int(np.sum(net.curve_nodes[:, 0] == net.curve_nodes[:, 1]))
     assert own_loops == loops and net.n_curves == 6 + loops
     junction = int(np.flatnonzero(net.node_kind == JUNCTION)[0])

@@ -124,7 +124,7 @@ def discover_cycles_global(
     candidates = chain_cycles(chains, max_chains=max_chains, max_cycles=max_cycles) if complete or ring_strokes else []
     candidates.sort(key=lambda cf: (round(float(length[cf[0]].sum()), 12), cf[0].tolist()))
     if complete:
-        _complete(faces, candidates, chains, polylines, capacity, max_offset, network.n_curves)
+        faces += _complete(faces, candidates, chains, polylines, capacity, max_offset, network.n_curves)
     if ring_strokes:
         faces += _rings(faces, candidates, network, ring_strokes)
     return _faces(faces, [float(length[c].sum()) for c, _ in faces])
@@ -132,8 +132,8 @@ def discover_cycles_global(
 
 def _complete(faces: list[tuple[np.ndarray, np.ndarray]], candidates: list[tuple[np.ndarray, np.ndarray]],
               chains: list[Chain], polylines: list[np.ndarray], capacity: int, max_offset: float,
-              n_curves: int) -> None:
-    """Step 3: append to *faces* the *candidates* (shortest first) a cycle basis misses."""
+              n_curves: int) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Step 3: the *candidates* (shortest first) that the cycle basis *faces* misses."""
     used = np.zeros(len(chains), np.int64)
     chain_of_curve = np.empty(n_curves, np.int64)
     for k, chain in enumerate(chains):
@@ -142,6 +142,7 @@ def _complete(faces: list[tuple[np.ndarray, np.ndarray]], candidates: list[tuple
         used[np.unique(chain_of_curve[curves])] += 1
     centres = [cycle_polygon(polylines, c, f)[0].mean(axis=0) for c, f in faces]
     known = {frozenset(c.tolist()) for c, _ in faces}
+    added: list[tuple[np.ndarray, np.ndarray]] = []
     for curves, flags in candidates:
         ks = np.unique(chain_of_curve[curves])
         if frozenset(curves.tolist()) in known or np.any(used[ks] >= capacity):
@@ -153,10 +154,11 @@ def _complete(faces: list[tuple[np.ndarray, np.ndarray]], candidates: list[tuple
         _, height = plane.project(np.array(centres))
         if np.any(plane.contains(np.array(centres)) & (np.abs(height) <= max_offset * np.sqrt(plane.area))):
             continue
-        faces.append((curves, flags))
+        added.append((curves, flags))
         known.add(frozenset(curves.tolist()))
         centres.append(polygon.mean(axis=0))
         used[ks] += 1
+    return added
 
 
 def _rings(faces: list[tuple[np.ndarray, np.ndarray]], candidates: list[tuple[np.ndarray, np.ndarray]],

@@ -1,7 +1,9 @@
-"""Checks and helpers shared by the export nodes (validated curves, samples, colours, stroke rows)."""
+"""Checks and helpers shared by the export nodes (validated curves, samples, colours, stroke rows,
+simplified polylines)."""
 from __future__ import annotations
 
 import colorsys
+from collections.abc import Sequence
 
 import numpy as np
 from scipy.interpolate import BSpline
@@ -114,3 +116,53 @@ def stroke_rows(name: str, ids: np.ndarray, stroke_id: np.ndarray) -> np.ndarray
         bad = ids[stroke_id[order][at] != ids] if len(stroke_id) else ids
         raise ValueError(f"expected {name} stroke ids among the sketch's strokes, got unknown id {int(bad[0])}")
     return order[at]
+
+
+def simplified_polylines(polylines: Sequence[np.ndarray], tolerance: float) -> list[np.ndarray]:
+    """*polylines* through the points Ramer–Douglas–Peucker keeps within *tolerance*.
+
+    Parameters
+    ----------
+    polylines : sequence of (m_i, 3) float64, metres
+    tolerance : float, metres
+        Largest distance of a dropped point from the segment that replaces it; 0 keeps every point.
+
+    Returns
+    -------
+    list of (k_i, 3) float64, metres
+        Each polyline's kept points in order (its first and last point always among them).
+    """
+    # Hand-written, one pass per recursion depth over all polylines at once: no installed
+    # library simplifies 3D polylines (shapely's ``simplify`` measures distances in the xy plane).
+    polylines = [np.asarray(p, np.float64).reshape(-1, 3) for p in polylines]
+    if tolerance <= 0 or not polylines:
+        return polylines
+    lengths = np.array([len(p) for p in polylines], np.int64)
+    points = np.concatenate(polylines)
+    ends = np.cumsum(lengths)[lengths > 0]
+    keep = np.zeros(len(points), bool)
+    keep[ends - lengths[lengths > 0]] = keep[ends - 1] = True
+    active = np.flatnonzero(~keep)  # points whose span may still split
+    while len(active):
+        kept = np.flatnonzero(keep)
+        at = np.searchsorted(kept, active)
+        start = kept[at - 1]
+        distance = _segment_distance(points[active], points[start], points[kept[at]])
+        over = distance > tolerance
+        if not over.any():
+            break
+        order = np.lexsort((-distance[over], start[over]))  # farthest first in each span, lowest index on ties
+        spans = start[over][order]
+        keep[active[over][order][np.r_[True, spans[1:] != spans[:-1]]]] = True
+        active = active[np.isin(start, spans) & ~keep[active]]
+    polyline = np.repeat(np.arange(len(polylines)), lengths)
+    counts = np.bincount(polyline[keep], minlength=len(polylines))
+    return np.split(points[keep], np.cumsum(counts)[:-1])
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(m,) distance of each point of *p* to the segment from *a* to *b* (rows; a point when a == b)."""
+    ab, ap = b - a, p - a
+    length2 = np.einsum("ij,ij->i", ab, ab)
+    t = np.clip(np.einsum("ij,ij->i", ap, ab) / np.where(length2 > 0, length2, 1.0), 0.0, 1.0)
+    return np.linalg.norm(ap - t[:, None] * ab, axis=1)

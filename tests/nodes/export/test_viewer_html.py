@@ -1,6 +1,8 @@
-"""Tests of the step-by-step viewer page: offline, every step's traces present, hover text, deterministic."""
+"""Tests of the step-by-step viewer page: offline (shared or inline plotly.js), binary arrays, every step's
+traces present, hover templates, simplified polylines, deterministic."""
 from __future__ import annotations
 
+import base64
 import dataclasses
 import json
 import re
@@ -8,10 +10,12 @@ import re
 import numpy as np
 import pytest
 
+from nodes.export._common import simplified_polylines
 from nodes.export.viewer_html import (
     DIV_ID,
     INITIAL_STEP,
     NOISE_COLOUR,
+    PLOTLY_JS,
     SCRIBBLE_COLOUR,
     SHAPE_COLOUR,
     STEPS,
@@ -31,16 +35,28 @@ from .helpers import (
 SIX = [key for key in STEPS if key != "ground_truth"]
 
 
-def _page(case, *, ground_truth: bool = False, **replace) -> str:
+def _page(case, *, ground_truth: bool = False, options: dict | None = None, **replace) -> str:
     a = {"sketch": case.sketch, "stroke_types": case.stroke_types, "shape_strokes": case.shape_strokes,
          "shape_clusters": case.shape_clusters, "network": case.network,
          "scribble_clusters": case.scribble_clusters, "patches": case.patches, **replace}
     return viewer_html(a["sketch"], a["stroke_types"], a["shape_strokes"], a["shape_clusters"], a["network"],
-                       a["scribble_clusters"], a["patches"], ground_truth=ground_truth)
+                       a["scribble_clusters"], a["patches"], ground_truth=ground_truth, **(options or {}))
 
 
-def _figure(html: str) -> tuple[list[dict], dict]:
-    """The traces and layout passed to ``Plotly.newPlot`` in the page."""
+def _decoded(value):
+    """*value* with every plotly.js typed array (``{"dtype", "bdata"[, "shape"]}``) as a numpy array."""
+    if isinstance(value, dict) and "bdata" in value:
+        a = np.frombuffer(base64.b64decode(value["bdata"]), np.dtype(value["dtype"]).newbyteorder("<"))
+        return a.reshape([int(n) for n in value["shape"].split(",")]) if "shape" in value else a
+    if isinstance(value, dict):
+        return {k: _decoded(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_decoded(v) for v in value]
+    return value
+
+
+def _raw_figure(html: str) -> tuple[list[dict], dict]:
+    """The traces and layout passed to ``Plotly.newPlot`` in the page, as written."""
     at = re.search(rf'Plotly\.newPlot\(\s*"{DIV_ID}",\s*', html).end()
     decoder = json.JSONDecoder()
     data, end = decoder.raw_decode(html, at)
@@ -48,16 +64,41 @@ def _figure(html: str) -> tuple[list[dict], dict]:
     return data, layout
 
 
+def _figure(html: str) -> tuple[list[dict], dict]:
+    """The traces (typed arrays decoded) and layout passed to ``Plotly.newPlot`` in the page."""
+    data, layout = _raw_figure(html)
+    return _decoded(data), layout
+
+
 @pytest.fixture(scope="module")
 def wall_page() -> str:
     return _page(wall_case())
 
 
-def test_page_is_self_contained_and_offline(wall_page):
+def test_page_loads_the_shared_plotlyjs_beside_it_and_nothing_else(wall_page):
     assert wall_page.startswith("<!doctype html>") and wall_page.rstrip().endswith("</html>")
     assert f'id="{DIV_ID}"' in wall_page
-    assert not re.search(r"<script[^>]+src=", wall_page)  # plotly.js is embedded, nothing is fetched
-    assert "plotly.js v" in wall_page or "Plotly" in wall_page[:200_000]
+    assert re.findall(r"<script[^>]+src=\"([^\"]*)\"", wall_page) == [PLOTLY_JS]
+    assert "plotly.js v" not in wall_page and len(wall_page) < 100_000  # the library is not embedded
+
+
+def test_inline_page_is_self_contained_and_a_relative_url_is_kept():
+    inline = _page(wall_case(), options={"plotlyjs": "inline"})
+    assert not re.search(r"<script[^>]+src=", inline)  # plotly.js is embedded, nothing is fetched
+    assert "plotly.js v" in inline and len(inline) > 3_000_000
+    assert _raw_figure(inline) == _raw_figure(_page(wall_case()))
+    shared = _page(wall_case(), options={"plotlyjs": "../plotly.min.js"})
+    assert re.findall(r"<script[^>]+src=\"([^\"]*)\"", shared) == ["../plotly.min.js"]
+
+
+def test_arrays_are_binary_not_decimal_lists(wall_page):
+    data, _ = _raw_figure(wall_page)
+    keys = {"x", "y", "z", "customdata", "i", "j", "k"}
+    arrays = [(t["type"], key, t[key]) for t in data for key in keys & set(t)]
+    assert len(arrays) > 3 * len(data) - 6
+    assert all(isinstance(value, dict) and value.keys() >= {"dtype", "bdata"} for _, _, value in arrays)
+    assert {value["dtype"] for _, key, value in arrays if key in "xyz"} == {"f4"}
+    assert not any("text" in t for t in data)  # hover reads customdata, no string per point
 
 
 def test_all_six_step_groups_are_present_with_their_names_and_meta(wall_page):
@@ -94,24 +135,34 @@ def test_each_step_draws_what_it_should(wall_page):
     classes = {t["name"]: t for t in _group(data, "classification")}
     assert {n: t["line"]["color"] for n, t in classes.items()} == {
         "Shape": SHAPE_COLOUR, "Scribble": SCRIBBLE_COLOUR, "Noise": NOISE_COLOUR}
-    assert any(text and text.startswith("stroke 112: Noise") for text in classes["Noise"]["text"])
+    noise = classes["Noise"]
+    assert noise["hovertemplate"] == ("stroke %{customdata[0]:d}: Noise (p_shape %{customdata[1]:.2f})"
+                                      "<extra></extra>")
+    assert noise["customdata"].tolist() == [[112.0, pytest.approx(0.4)]] * 4  # 3 points and the gap
     # (c) one trace per Shape cluster, distinct colours
     clusters = _group(data, "shape_clusters")
     assert len(clusters) == case.shape_clusters.n_clusters
     assert len({t["line"]["color"] for t in clusters}) == len(clusters)
-    assert "stroke 100 piece 1: Shape cluster 1" in clusters[1]["text"]
+    assert clusters[1]["hovertemplate"] == "stroke %{customdata[0]} piece %{customdata[1]}: Shape cluster 1<extra></extra>"
+    assert [100, 1] in clusters[1]["customdata"].tolist()
     # (d) curves, junctions and (no) free ends
     curves = _group(data, "curves")
     assert [t["name"] for t in curves] == ["curves", "junctions"]
-    assert sum(1 for x in curves[0]["x"] if x is None) == case.network.n_curves
-    assert "curve 0: nodes 0–1, strokes [100]" in curves[0]["text"]
+    assert np.isnan(curves[0]["x"]).sum() == case.network.n_curves  # one gap after each curve
+    assert curves[0]["hovertemplate"].startswith("curve %{customdata[0]}: nodes %{customdata[1]}–%{customdata[2]}")
+    assert curves[0]["customdata"][0].tolist() == [0, *case.network.curve_nodes[0]]
+    assert curves[1]["hovertemplate"] == "junction %{customdata[0]} (degree %{customdata[1]})<extra></extra>"
     # (e) one trace per Scribble cluster
-    assert [t["name"] for t in _group(data, "scribble_clusters")] == ["Scribble cluster 0"]
+    scribbles = _group(data, "scribble_clusters")
+    assert [t["name"] for t in scribbles] == ["Scribble cluster 0"]
+    assert set(scribbles[0]["customdata"].tolist()) == {108, 109, 110, 111}
     # (f) one Mesh3d per patch, then the network on top
     surface = _group(data, "surface")
     assert [t["type"] for t in surface] == ["mesh3d"] * case.patches.n_patches + ["scatter3d"]
     assert surface[0]["hovertemplate"].startswith("patch 0: Scribble cluster 0, flat")
     assert len(surface[0]["i"]) == len(case.patches.triangles)
+    np.testing.assert_allclose(np.stack([surface[0][c] for c in "xyz"], 1),
+                               case.patches.vertices[np.unique(case.patches.triangles)], atol=1e-6)
 
 
 def test_ground_truth_step_when_asked_and_available():
@@ -130,7 +181,7 @@ def test_a_step_with_nothing_to_draw_keeps_an_empty_trace():
     data, _ = _figure(_page(box_case()))  # no Scribble strokes, no Noise label
     assert list(dict.fromkeys(t["legendgroup"] for t in data)) == SIX
     (empty,) = _group(data, "scribble_clusters")
-    assert empty["x"] == [] and empty["name"] == f"{STEPS['scribble_clusters']}: none"
+    assert list(empty["x"]) == [] and empty["name"] == f"{STEPS['scribble_clusters']}: none"
     assert [t["name"] for t in _group(data, "classification")] == ["Shape"]
 
 
@@ -143,6 +194,31 @@ def test_noise_falls_back_to_the_prediction_without_labels():
 
 def test_same_input_same_page(wall_page):
     assert _page(wall_case()) == wall_page
+
+
+def test_straight_runs_are_drawn_through_their_ends_and_simplify_0_draws_every_point():
+    case = wall_case()
+    for simplify, points in ((5e-4, 2), (0, 64)):  # a straight curve, sampled at 64 points
+        (curves, _) = _group(_figure(_page(case, options={"simplify": simplify}))[0], "curves")
+        assert len(curves["x"]) == case.network.n_curves * (points + 1)
+
+
+@pytest.mark.parametrize("polyline, tolerance, kept", [
+    ([[0, 0, 0], [1, 0.05, 0], [2, 0, 0]], 0.1, [0, 2]),  # within the tolerance: dropped
+    ([[0, 0, 0], [1, 0.05, 0], [2, 0, 0]], 0.01, [0, 1, 2]),
+    ([[0, 0, 0], [1, 0, 0.5], [2, 0, 0], [3, 0, 0]], 0.1, [0, 1, 2, 3]),  # off the plane: kept, then the chord 1-3
+    ([[0, 0, 0], [1, 0, 0.5], [2.9, 0, 0.01], [3, 0, 0]], 0.1, [0, 1, 3]),
+    ([[0, 0, 0], [1, 0, 0], [0, 0, 0]], 0.5, [0, 1, 2]),  # a closed loop keeps its far point
+    ([[0, 0, 0], [0, 0, 0], [0, 0, 0]], 0.0, [0, 1, 2]),  # tolerance 0 keeps every point
+    ([[1, 2, 3]], 0.1, [0]),
+    ([], 0.1, []),
+])
+def test_simplified_polylines_keep_the_ramer_douglas_peucker_points(polyline, tolerance, kept):
+    points = np.array(polyline, np.float64).reshape(-1, 3)
+    line = np.array([[0, 0, 0], [5, 0, 0], [9, 0, 0]], np.float64)
+    out = simplified_polylines([line, points, line], tolerance)  # polylines do not interact
+    assert out[1].tolist() == points[kept].tolist()
+    assert [o.tolist() for o in (out[0], out[2])] == [line[[0, 2]].tolist()] * 2 if tolerance else [line.tolist()] * 2
 
 
 def _invalid():
@@ -163,3 +239,17 @@ def _invalid():
 def test_invalid_inputs_are_rejected(replace, match):
     with pytest.raises(ValueError, match=match):
         _page(wall_case(), **replace)
+
+
+@pytest.mark.parametrize("options, match", [
+    ({"plotlyjs": "https://cdn.plot.ly/plotly.min.js"}, r"expected plotlyjs 'inline' or a relative URL ending in \.js"),
+    ({"plotlyjs": "/usr/share/plotly.min.js"}, r"relative URL ending in \.js, got '/usr/share/plotly.min.js'"),
+    ({"plotlyjs": "plotly"}, r"relative URL ending in \.js, got 'plotly'"),
+    ({"plotlyjs": True}, r"relative URL ending in \.js, got True"),
+    ({"simplify": -0.1}, r"expected simplify a finite number >= 0, got -0.1"),
+    ({"simplify": float("nan")}, r"expected simplify a finite number >= 0, got nan"),
+    ({"simplify": True}, r"expected simplify a finite number >= 0, got True"),
+])
+def test_invalid_options_are_rejected(options, match):
+    with pytest.raises(ValueError, match=match):
+        _page(wall_case(), options=options)

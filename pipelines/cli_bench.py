@@ -143,7 +143,9 @@ def _reconstruct_one(sketch: str, store_url: str, classifier: str, scheduler: di
     seconds = time.perf_counter() - t
     per_node = compute_seconds(store, record)
     (item,) = record.items
+    page = record.output(item, "viewer_html")
     return {"seconds": round(seconds, 2), "peak_mib": _peak_mib(),
+            "viewer_mib": None if page is None else round(len(store.load(page).encode("utf-8")) / 2**20, 3),
             "per_stage": {node: round(s, 3) for (i, node), s in per_node.items() if i == item},
             "paper_stages": stage_seconds(per_node, item), "failed": _failures(record)}
 

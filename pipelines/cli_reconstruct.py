@@ -93,6 +93,20 @@ def _encode(value: Any) -> bytes:
     return (json.dumps(value, indent=2, sort_keys=True) + "\n").encode("utf-8")
 
 
+def write_plotlyjs(folder: Path) -> Path:
+    """Put the installed plotly's plotly.js in *folder* (as :data:`~pipelines.reconstruct.PLOTLY_JS_FILE`),
+    the one copy the viewer pages under it load; left as it is when it already holds those bytes."""
+    from plotly.offline import get_plotlyjs
+
+    from .reconstruct import PLOTLY_JS_FILE
+
+    path, data = folder / PLOTLY_JS_FILE, get_plotlyjs().encode("utf-8")
+    if not (path.is_file() and path.stat().st_size == len(data) and path.read_bytes() == data):
+        folder.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(data)
+    return path
+
+
 def _executions_digest(record: RunRecord, item: str) -> str:
     from s2s_graph.hashing import hash_value
 
@@ -259,6 +273,8 @@ def cmd_reconstruct(args: argparse.Namespace) -> int:
         return 2
     report = write_sketch(store, record, item, out, FILES, lambda: compute_seconds(store, record),
                           {"sketch": str(source), "format": args.format, "dataset": args.dataset})
+    if "view.html" in report["files"]:  # OUT/view.html loads plotly.min.js beside it
+        report["files"] = [*report["files"][:-1], write_plotlyjs(out).name, "report.json"]
     report["wall_s"] = round(time.perf_counter() - started, 3)
     (out / "report.json").write_bytes(_encode(report))
     summary, written = report, report["files"][:-1]
@@ -292,13 +308,16 @@ def table_targets(targets: tuple[str, ...], only: list[str]) -> tuple[str, ...]:
 
 def reconstruct_sketches(args: argparse.Namespace, dataset_targets: tuple[str, ...], *,
                          only: Iterable[str] = (), targets: tuple[str, ...] = (), strict: bool = True,
-                         ) -> tuple[Store, dict, dict]:
-    """Run the dataset job (cached), then ``reconstruct-dataset`` over its sketches (all, or *only*).
+                         defaults: Overrides | None = None) -> tuple[Store, dict, dict]:
+    """Run the dataset job (cached), then ``reconstruct-dataset`` over its sketches (all, or *only*),
+    with *defaults* (``{node: {param: value}}``) under the ``--set`` / ``--params`` overrides.
 
     Returns the store, the dataset run record and the reconstruction's run record.
     """
     dataset, _, job = _jobs()
     theirs, ours = split_overrides(args, job, dataset)
+    for name, params in (defaults or {}).items():
+        ours[name] = {**params, **ours.get(name, {})}
     wanted = list(only)
     if wanted and set(dataset_targets) >= set(TABLE_TARGETS):
         dataset_targets = table_targets(dataset_targets, wanted)
@@ -321,7 +340,9 @@ def reconstruct_sketches(args: argparse.Namespace, dataset_targets: tuple[str, .
 
 
 def cmd_view(args: argparse.Namespace) -> int:
-    store, _, recon = reconstruct_sketches(args, ("classifier",), only=[args.id], targets=("viewer_html",))
+    # one file to open or send anywhere: plotly.js embedded, not shared
+    store, _, recon = reconstruct_sketches(args, ("classifier",), only=[args.id], targets=("viewer_html",),
+                                           defaults={"viewer_html": {"plotlyjs": "inline"}})
     page = recon.artifact(args.id, "viewer_html")
     if page is None:
         failed = recon.failures()[0]
@@ -402,6 +423,7 @@ def write_dataset_outputs(store: Store, record: RunRecord, recon: RunRecord, out
         rows.append({"id": item, "mode": counts.get("mode"), "archetype": counts.get("archetype"),
                      **report["counts"], **metrics, "seconds": report["seconds"]["total"],
                      "warnings": report["warnings"], "failed": report["failed"]})
+    write_plotlyjs(out)  # the pages out/<id>/view.html load ../plotly.min.js
     label, means = table_means(store, record, rows)
     (out / "index.html").write_text(index_html(rows, means, title=title, mean_label=label), encoding="utf-8")
     return rows

@@ -17,7 +17,7 @@ from nodes.export.patches_json import patches_json
 from nodes.export.sketch_3dm import sketch_3dm
 from nodes.export.strokes_json import strokes_json
 from nodes.export.surface_mesh import surface_mesh
-from nodes.export.viewer_html import viewer_html
+from nodes.export.viewer_html import PLOTLY_JS, viewer_html
 from nodes.report.render_preview import render_preview
 from nodes.sketch.import_sketch import import_sketch
 from s2s_graph.errors import PipelineError
@@ -37,6 +37,12 @@ FILES: dict[str, str] = {
     "sketch.3dm": "sketch_3dm",
     "view.html": "viewer_html",
 }
+#: The shared plotly.js of the pages: the command that writes ``view.html`` files puts it in the
+#: output folder once (``OUT/plotly.min.js`` for ``OUT/view.html``; ``DIR/plotly.min.js`` for the
+#: dataset commands' ``DIR/<id>/view.html``, which load ``../plotly.min.js``).
+PLOTLY_JS_FILE = PLOTLY_JS
+#: The viewer's ``plotlyjs`` in each job: the page beside the file, or one folder below it.
+VIEWER_PLOTLYJS = {"reconstruct": PLOTLY_JS, "reconstruct-dataset": f"../{PLOTLY_JS}"}
 #: The method's stages, in order (the dataset job's node names).
 STAGES = ("stroke_features", "classify_strokes", "preprocess_shape_strokes", "cluster_shape_strokes",
           "consolidate_clusters", "recover_topology", "cluster_scribble_strokes", "discover_cycles",
@@ -109,7 +115,8 @@ def reconstruct_pipeline(*, from_files: bool) -> Pipeline:
             node(sketch_3dm, inputs=["sketch", "stroke_types", "curve_network", "patches"], outputs="sketch_3dm"),
             node(viewer_html, inputs=["sketch", "stroke_types", "shape_strokes", "shape_clusters", "curve_network",
                                       "scribble_clusters", "patches"], outputs="viewer_html",
-                 params={} if from_files else {"ground_truth": True}),
+                 params={"plotlyjs": VIEWER_PLOTLYJS["reconstruct"]} if from_files else
+                 {"ground_truth": True, "plotlyjs": VIEWER_PLOTLYJS["reconstruct-dataset"]}),
             *tail,
         ],
         sources=["sketch_file", "sketch_name", "classifier"] if from_files else ["sketch", "classifier"],

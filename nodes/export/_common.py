@@ -154,7 +154,9 @@ def simplified_polylines(polylines: Sequence[np.ndarray], tolerance: float) -> l
         order = np.lexsort((-distance[over], start[over]))  # farthest first in each span, lowest index on ties
         spans = start[over][order]
         keep[active[over][order][np.r_[True, spans[1:] != spans[:-1]]]] = True
-        active = active[np.isin(start, spans) & ~keep[active]]
+        split = np.zeros(len(points), bool)
+        split[spans] = True
+        active = active[split[start] & ~keep[active]]
     polyline = np.repeat(np.arange(len(polylines)), lengths)
     counts = np.bincount(polyline[keep], minlength=len(polylines))
     return np.split(points[keep], np.cumsum(counts)[:-1])

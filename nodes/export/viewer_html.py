@@ -201,19 +201,23 @@ def _figure(traces: dict[str, list[dict]], title: str) -> dict:
     return {"data": data, "layout": layout.to_plotly_json()}
 
 
+#: The integer types of plotly.js typed arrays, smallest first, with their ranges.
+_INT_RANGES = {f"<{t.str[1:]}": (int(np.iinfo(t).min), int(np.iinfo(t).max))
+               for t in map(np.dtype, (np.uint8, np.int8, np.uint16, np.int16, np.int32))}
+
+
 def _typed(values: np.ndarray) -> dict:
     """A plotly.js typed array (``dtype``, base64 ``bdata``, ``shape`` when 2-D), as plotly.py writes numpy
     arrays: integers in the smallest type that holds them, floats as float32."""
     a = np.asarray(values)
     if a.dtype.kind in "iub":
         lo, hi = (int(a.min()), int(a.max())) if a.size else (0, 0)
-        fits = [t for t in (np.uint8, np.int8, np.uint16, np.int16, np.int32)
-                if np.iinfo(t).min <= lo and hi <= np.iinfo(t).max]
+        fits = [t for t, (t_lo, t_hi) in _INT_RANGES.items() if t_lo <= lo and hi <= t_hi]
         if not fits:
             raise ValueError(f"expected ids within 32-bit integers, got {lo}..{hi}")
-        a = a.astype(np.dtype(fits[0]).newbyteorder("<"))
+        a = a.astype(fits[0])
     else:
-        a = a.astype(np.dtype(np.float32).newbyteorder("<"))
+        a = a.astype("<f4")
     spec = {"dtype": a.dtype.str[1:], "bdata": base64.b64encode(np.ascontiguousarray(a).tobytes()).decode("ascii")}
     if a.ndim == 2:
         spec["shape"] = f"{a.shape[0]}, {a.shape[1]}"
@@ -256,11 +260,11 @@ def _input(sketch: Sketch, strokes: list[np.ndarray], ids: np.ndarray) -> list:
         colours = [_hex(c) for c in np.asarray(sketch.ink_colour, np.float64)]
     else:
         colours = [_INK_DEFAULT] * len(strokes)
+    palette, which = np.unique(np.asarray(colours, dtype=object).astype(str), return_inverse=True)
     out = []
-    for colour in sorted(set(colours)):
-        rows = [i for i, c in enumerate(colours) if c == colour]
-        out.append(_polyline_trace([strokes[i] for i in rows], ids[rows], "stroke %{customdata}", colour,
-                                   f"ink {colour}", legend=not out))
+    for k, rows in enumerate(np.split(np.argsort(which, kind="stable"), np.cumsum(np.bincount(which))[:-1])):
+        out.append(_polyline_trace([strokes[i] for i in rows], ids[rows], "stroke %{customdata}", str(palette[k]),
+                                   f"ink {palette[k]}", legend=not out))
     return out
 
 

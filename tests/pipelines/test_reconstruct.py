@@ -8,10 +8,11 @@ import re
 
 import jsonschema
 import pytest
+from plotly.offline import get_plotlyjs
 
 from nodes.export.network_json import network_json
 from nodes.sketch.write_s2s_json import write_s2s_json
-from pipelines.reconstruct import FILES
+from pipelines.reconstruct import FILES, PLOTLY_JS_FILE
 from s2s_graph.cli import main
 from tests.nodes.export.helpers import schema
 
@@ -20,6 +21,8 @@ from .conftest import CASSIE, SMALL_GRID_SETS, artifact
 pytestmark = pytest.mark.slow
 
 ALL_FILES = {*FILES, "report.json"}
+#: What ``s2s reconstruct`` writes: the files, and the plotly.js its ``view.html`` loads.
+RECONSTRUCT_FILES = {*ALL_FILES, PLOTLY_JS_FILE}
 CASSIE_FILES = sorted((CASSIE / "sketch_history").glob("*.json")) if (CASSIE / "sketch_history").is_dir() else []
 
 
@@ -30,9 +33,9 @@ def common(built):
 
 
 def _check_outputs(out):
-    assert {p.name for p in out.iterdir()} == ALL_FILES
+    assert {p.name for p in out.iterdir()} == RECONSTRUCT_FILES
     report = json.loads((out / "report.json").read_text())
-    assert report["status"] == "ok" and set(report["files"]) == ALL_FILES
+    assert report["status"] == "ok" and set(report["files"]) == RECONSTRUCT_FILES
     for name in ("network", "patches", "strokes"):
         document = json.loads((out / f"{name}.json").read_text())
         jsonschema.validate(document, schema(name))
@@ -42,6 +45,8 @@ def _check_outputs(out):
     assert (out / "surface.ply").read_bytes().startswith(b"ply\n")
     assert (out / "sketch.3dm").read_bytes()[:24].startswith(b"3D Geometry File Format")
     assert "<html" in (out / "view.html").read_text()[:2000].lower()
+    assert f'src="{PLOTLY_JS_FILE}"' in (out / "view.html").read_text()
+    assert (out / PLOTLY_JS_FILE).read_text() == get_plotlyjs()
     assert set(report["seconds"]["paper_stages"]) == {"i", "ii", "iii", "iv"}
     return report
 
@@ -74,7 +79,9 @@ def test_exported_dataset_sketch(built, common, tmp_path, capsys):
     assert again["counts"] == first["counts"]
     # from the file, the same network as `s2s view` over the dataset's own sketch artifact
     assert main(["view", "P02_03", "-o", str(tmp_path / "view.html"), *common]) == 0
-    assert "(g) ground truth" in (tmp_path / "view.html").read_text()
+    view = (tmp_path / "view.html").read_text()
+    assert "(g) ground truth" in view and not re.search(r"<script[^>]+src=", view)  # plotly.js inline
+    assert not (tmp_path / PLOTLY_JS_FILE).exists()
     view_run = store.read_run(max(i for i in store.run_ids() if store.read_run(i)["pipeline"] == "reconstruct-dataset"))
     view_network = artifact(store, view_run, "P02_03", "curve_network")
     assert json.loads((out / "network.json").read_text()) == json.loads(json.dumps(network_json(view_network)))
@@ -118,6 +125,8 @@ def test_report_index(built, common, tmp_path):
     for i in ids:
         assert (out / i / "thumb.png").read_bytes().startswith(b"\x89PNG")
         assert "(g) ground truth" in (out / i / "view.html").read_text()
+        assert f'src="../{PLOTLY_JS_FILE}"' in (out / i / "view.html").read_text()
+    assert (out / PLOTLY_JS_FILE).read_text() == get_plotlyjs()  # one shared copy
 
 
 def test_demo_two_sketches_then_cached(built, common, tmp_path, capsys):
@@ -134,6 +143,7 @@ def test_demo_two_sketches_then_cached(built, common, tmp_path, capsys):
         report = json.loads((out / i / "report.json").read_text())
         assert report["status"] == "ok" and set(report["metrics"]) >= {"shape_ari", "junction_f1", "face_f1"}
     assert (out / "index.html").read_text().count("/view.html\"") == 2 * len(ids)  # thumbnail and id
+    assert {p.name for p in out.iterdir()} == {*ids, "index.html", PLOTLY_JS_FILE}
     assert main(args) == 0  # the second run is served from the cache
     runs = [store.read_run(r) for r in store.run_ids()[-2:]]
     assert [r["pipeline"] for r in runs] == ["dataset", "reconstruct-dataset"]

@@ -1,6 +1,8 @@
 """The viewer page in a real browser: headless Chromium (Debian ``chromium`` + ``chromium-driver``,
-installed by ``make test`` as root) opens ``view.html`` from disk, its WebGL scene draws, every
-step's traces are there and draw, and toggling a step in the legend changes the picture.
+installed by ``make test`` as root) opens ``view.html`` from disk (with the shared ``plotly.min.js``
+beside it, and the self-contained page), each renders within :data:`RENDER_S` seconds loading
+nothing but local files, its WebGL scene draws, every step's traces are there and draw, and
+toggling a step in the legend changes the picture.
 
 WebGL runs on SwiftShader (software, no GPU needed). Selenium is given the system chromedriver,
 so Selenium Manager never runs and nothing is downloaded. Without Chromium the tests skip, naming
@@ -17,7 +19,9 @@ import time
 import numpy as np
 import pytest
 
-from nodes.export.viewer_html import DIV_ID, INITIAL_STEP, STEPS, viewer_html
+from plotly.offline import get_plotlyjs
+
+from nodes.export.viewer_html import DIV_ID, INITIAL_STEP, INLINE, PLOTLY_JS, STEPS, viewer_html
 
 from .helpers import wall_case
 
@@ -31,6 +35,9 @@ FLAGS = ["--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--use-ang
          "--no-first-run", "--disable-extensions", "--disable-background-networking",
          "--disable-component-update", "--disable-sync", "--disable-default-apps"]
 TIMEOUT = 60  # seconds; generous, the CPU may be shared
+#: A page must show its scene within this many seconds of being opened (a stated behaviour of the
+#: viewer, so a render-timeout check, not a benchmark: the seconds are printed, the bound is loose).
+RENDER_S = 5.0
 
 # a pixel is "ink" unless near white (the scene background); "coloured" if clearly chromatic
 # (the axes, grid and tick labels are grey or nearly so, every step but (d) draws in colour)
@@ -72,25 +79,46 @@ def browser():
         driver.quit()
 
 
+def _write_page(folder, plotlyjs: str):
+    case = wall_case()
+    path = folder / "view.html"
+    path.write_text(viewer_html(case.sketch, case.stroke_types, case.shape_strokes, case.shape_clusters,
+                                case.network, case.scribble_clusters, case.patches, plotlyjs=plotlyjs),
+                    encoding="utf-8")
+    return path
+
+
 @pytest.fixture(scope="module")
 def page(tmp_path_factory):
-    case = wall_case()
-    path = tmp_path_factory.mktemp("viewer") / "view.html"
-    path.write_text(viewer_html(case.sketch, case.stroke_types, case.shape_strokes, case.shape_clusters,
-                                case.network, case.scribble_clusters, case.patches), encoding="utf-8")
-    return path
+    """The page as the commands write it: plotly.js in a shared file beside it."""
+    folder = tmp_path_factory.mktemp("viewer")
+    (folder / PLOTLY_JS).write_text(get_plotlyjs(), encoding="utf-8")
+    return _write_page(folder, PLOTLY_JS)
+
+
+@pytest.fixture(scope="module")
+def inline_page(tmp_path_factory):
+    """The self-contained page (``s2s view``), alone in its folder."""
+    return _write_page(tmp_path_factory.mktemp("viewer-inline"), INLINE)
+
+
+def _open(driver, path) -> float:
+    """Open *path* and wait for its 3D scene to be drawn; the seconds since navigation started."""
+    driver.get(path.as_uri())
+    _wait(driver, f"const gd = {_GD}; return !!(gd && gd._fullLayout && gd._fullLayout.scene"
+                  " && gd._fullLayout.scene._scene && gd._fullLayout.scene._scene.glplot)"
+                  " || !!document.querySelector('.no-webgl')",
+          "the plotly 3D scene")
+    if driver.execute_script("return !!document.querySelector('.no-webgl')"):
+        pytest.fail(f"plotly found no WebGL in headless Chromium (flags {' '.join(FLAGS)})")
+    _settle(driver)
+    return driver.execute_script("return performance.now()") / 1000
 
 
 @pytest.fixture
 def viewer(browser, page):
     """The browser with the page freshly loaded and its 3D scene created."""
-    browser.get(page.as_uri())
-    _wait(browser, f"const gd = {_GD}; return !!(gd && gd._fullLayout && gd._fullLayout.scene"
-                   " && gd._fullLayout.scene._scene && gd._fullLayout.scene._scene.glplot)"
-                   " || !!document.querySelector('.no-webgl')",
-          "the plotly 3D scene")
-    if browser.execute_script("return !!document.querySelector('.no-webgl')"):
-        pytest.fail(f"plotly found no WebGL in headless Chromium (flags {' '.join(FLAGS)})")
+    _open(browser, page)
     browser.get_log("browser")  # start each test with an empty console log
     return browser
 
@@ -150,6 +178,21 @@ def _visible_groups(driver) -> set[str]:
 
 def _console_errors(driver) -> list[str]:
     return [e["message"] for e in driver.get_log("browser") if e["level"] == "SEVERE"]
+
+
+@pytest.mark.parametrize("which", ["page", "inline_page"])
+def test_each_page_renders_within_the_bound_from_local_files_only(browser, which, request):
+    path = request.getfixturevalue(which)
+    seconds = _open(browser, path)
+    print(f"{which}: scene drawn {seconds:.2f} s after opening {path.name} ({path.stat().st_size / 1e3:.0f} kB)")
+    assert seconds < RENDER_S, f"{which}: the scene took {seconds:.1f} s to draw (bound {RENDER_S} s)"
+    urls = browser.execute_script("return [location.href, ...performance.getEntriesByType('resource')"
+                                  ".map(e => e.name)]")
+    assert all(url.startswith("file://") for url in urls), urls  # offline: nothing fetched from a network
+    local = [url for url in urls[1:] if url.endswith(".js")]
+    assert local == ([(path.parent / PLOTLY_JS).as_uri()] if which == "page" else [])
+    assert _visible_groups(browser) == {INITIAL_STEP} and _ink(_scene(browser)) > 0.03
+    assert _console_errors(browser) == []
 
 
 def test_the_webgl_scene_draws(viewer):

@@ -142,21 +142,21 @@ def simplified_polylines(polylines: Sequence[np.ndarray], tolerance: float) -> l
     ends = np.cumsum(lengths)[lengths > 0]
     keep = np.zeros(len(points), bool)
     keep[ends - lengths[lengths > 0]] = keep[ends - 1] = True
-    active = np.flatnonzero(~keep)  # points whose span may still split
+    active = np.flatnonzero(~keep)  # points whose span (between kept neighbours) may still split
     while len(active):
         kept = np.flatnonzero(keep)
         at = np.searchsorted(kept, active)
-        start = kept[at - 1]
-        distance = _segment_distance(points[active], points[start], points[kept[at]])
-        over = distance > tolerance
-        if not over.any():
+        distance = _segment_distance(points[active], points[kept[at - 1]], points[kept[at]])
+        first = np.r_[True, at[1:] != at[:-1]]  # active is sorted: each span's points are contiguous
+        span = np.cumsum(first) - 1
+        farthest = np.maximum.reduceat(distance, np.flatnonzero(first))
+        splits = farthest > tolerance
+        if not splits.any():
             break
-        order = np.lexsort((-distance[over], start[over]))  # farthest first in each span, lowest index on ties
-        spans = start[over][order]
-        keep[active[over][order][np.r_[True, spans[1:] != spans[:-1]]]] = True
-        split = np.zeros(len(points), bool)
-        split[spans] = True
-        active = active[split[start] & ~keep[active]]
+        # each span that splits keeps its farthest point (the lowest index on ties)
+        candidates = np.flatnonzero(splits[span] & (distance == farthest[span]))
+        keep[active[candidates[np.r_[True, span[candidates][1:] != span[candidates][:-1]]]]] = True
+        active = active[splits[span] & ~keep[active]]
     polyline = np.repeat(np.arange(len(polylines)), lengths)
     counts = np.bincount(polyline[keep], minlength=len(polylines))
     return np.split(points[keep], np.cumsum(counts)[:-1])

@@ -78,8 +78,8 @@ def viewer_html(sketch: Sketch, stroke_types: StrokeTypes, shape_strokes: Prepro
         Add step (g), the ground-truth edges and vertices, when the sketch has a ground truth
         (nothing is added for a sketch without one).
     plotlyjs : str
-        Where the page gets plotly.js: ``"inline"`` embeds it (one self-contained page, about
-        4.6 MB more), anything else is the relative URL of a plotly.js file that the page loads
+        Where the page gets plotly.js: ``"inline"`` embeds it (one self-contained page, a few
+        MB more), anything else is the relative URL of a plotly.js file that the page loads
         from disk (default ``"plotly.min.js"``, beside the page; the writer of the page puts
         ``plotly.offline.get_plotlyjs()`` there, so pages in one folder tree share one copy).
     simplify : float
@@ -184,21 +184,24 @@ def _figure(traces: dict[str, list[dict]], title: str) -> dict:
             trace.update(legendgroup=key, meta=key, visible=True if key == INITIAL_STEP else "legendonly")
             data.append(trace)
             step_of.append(key)
-    buttons = [{"label": STEPS[key], "method": "restyle",
-                "args": [{"visible": [True if s == key else "legendonly" for s in step_of]}]} for key in traces]
-    buttons.append({"label": "all steps", "method": "restyle", "args": [{"visible": [True] * len(step_of)}]})
+    shown = [[True if s == key else "legendonly" for s in step_of] for key in traces] + [[True] * len(step_of)]
+    labels = [STEPS[key] for key in traces] + ["all steps"]
     layout = go.Layout(
         template="plotly_white",
         title={"text": title},
         scene={"aspectmode": "data", "xaxis_title": "x (m)", "yaxis_title": "y (m)", "zaxis_title": "z (m)"},
         legend={"groupclick": "togglegroup", "itemsizing": "constant"},
-        updatemenus=[{"type": "buttons", "direction": "right", "buttons": buttons, "x": 0.0, "y": 1.06,
+        updatemenus=[{"type": "buttons", "direction": "right", "x": 0.0, "y": 1.06,
+                      "buttons": [{"label": label, "method": "restyle"} for label in labels],
                       "xanchor": "left", "yanchor": "bottom", "showactive": True,
                       "active": list(traces).index(INITIAL_STEP)}],
         margin={"l": 0, "r": 0, "t": 90, "b": 0},
         hoverlabel={"namelength": -1},
     )
-    return {"data": data, "layout": layout.to_plotly_json()}
+    layout = layout.to_plotly_json()
+    for button, visible in zip(layout["updatemenus"][0]["buttons"], shown):
+        button["args"] = [{"visible": visible}]  # added after validation: one entry per trace, long lists
+    return {"data": data, "layout": layout}
 
 
 #: The integer types of plotly.js typed arrays, smallest first, with their ranges.

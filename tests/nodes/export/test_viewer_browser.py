@@ -73,6 +73,7 @@ def browser():
     driver = webdriver.Chrome(service=Service(executable_path=chromedriver), options=options)
     driver.set_page_load_timeout(TIMEOUT)
     driver.set_script_timeout(TIMEOUT)
+    driver.get("about:blank")  # the browser's own start-up is not a page's render time
     try:
         yield driver
     finally:

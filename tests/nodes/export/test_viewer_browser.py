@@ -30,8 +30,10 @@ pytestmark = pytest.mark.slow
 SIX = [key for key in STEPS if key != "ground_truth"]
 INSTALL = "sudo apt-get install -y --no-install-recommends chromium chromium-driver"
 #: Headless Chromium with software WebGL (ANGLE on SwiftShader); ``--use-gl=swiftshader`` gives no WebGL.
+#: The GPU work in the browser process and compositing on the CPU: no GPU process to start and feed.
 FLAGS = ["--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--use-angle=swiftshader",
-         "--enable-unsafe-swiftshader", "--window-size=1280,900", "--force-device-scale-factor=1",
+         "--enable-unsafe-swiftshader", "--in-process-gpu", "--disable-gpu-compositing",
+         "--window-size=1280,900", "--force-device-scale-factor=1",
          "--no-first-run", "--disable-extensions", "--disable-background-networking",
          "--disable-component-update", "--disable-sync", "--disable-default-apps"]
 TIMEOUT = 60  # seconds; generous, the CPU may be shared
@@ -187,11 +189,11 @@ def test_each_page_renders_within_the_bound_from_local_files_only(browser, which
     seconds = _open(browser, path)
     print(f"{which}: scene drawn {seconds:.2f} s after opening {path.name} ({path.stat().st_size / 1e3:.0f} kB)")
     assert seconds < RENDER_S, f"{which}: the scene took {seconds:.1f} s to draw (bound {RENDER_S} s)"
-    urls = browser.execute_script("return [location.href, ...performance.getEntriesByType('resource')"
-                                  ".map(e => e.name)]")
-    assert all(url.startswith("file://") for url in urls), urls  # offline: nothing fetched from a network
-    local = [url for url in urls[1:] if url.endswith(".js")]
-    assert local == ([(path.parent / PLOTLY_JS).as_uri()] if which == "page" else [])
+    scripts, fetched = browser.execute_script(
+        "return [[...document.scripts].map(s => s.src).filter(Boolean),"
+        " performance.getEntriesByType('resource').map(e => e.name)]")
+    assert scripts == ([(path.parent / PLOTLY_JS).as_uri()] if which == "page" else [])
+    assert all(url.startswith("file://") for url in fetched), fetched  # offline: nothing from a network
     assert _visible_groups(browser) == {INITIAL_STEP} and _ink(_scene(browser)) > 0.03
     assert _console_errors(browser) == []
 

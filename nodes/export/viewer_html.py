@@ -1,9 +1,8 @@
 """The step-by-step 3D viewer of one reconstruction: an offline plotly page, its arrays in binary."""
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import base64
+from collections.abc import Sequence
 
 import numpy as np
 import plotly.graph_objects as go
@@ -49,7 +48,6 @@ _SAMPLES = 64
 INLINE = "inline"
 #: The default ``plotlyjs``: the shared plotly.js file in the page's folder.
 PLOTLY_JS = "plotly.min.js"
-
 
 
 def viewer_html(sketch: Sketch, stroke_types: StrokeTypes, shape_strokes: PreprocessedStrokes,
@@ -105,17 +103,17 @@ def viewer_html(sketch: Sketch, stroke_types: StrokeTypes, shape_strokes: Prepro
         The polylines of a trace are one float32 array per axis, NaN between polylines, which
         plotly writes as base64 typed arrays; hover reads per-point numbers (``customdata``:
         stroke id, piece, cluster, p_shape, curve and its nodes) through the trace's
-        ``hovertemplate``. Clicking a step in the legend toggles all its traces; the buttons
-        above the plot show one step alone (or all). The page opens on step (f). Hover shows
-        the stroke id and cluster, the curve, node or patch. Deterministic: same input, same
-        string.
+        ``hovertemplate``: the stroke id and cluster, the curve, node or patch. Clicking a step
+        in the legend toggles all its traces; the buttons above the plot show one step alone
+        (or all). The page opens on step (f). Deterministic: same input, same string.
 
     Raises
     ------
     ValueError
         Inputs that do not belong together (stroke types or Scribble clusters of other
         strokes, Shape clusters of other pieces), non-finite geometry, a *plotlyjs* that is
-        neither ``"inline"`` nor a relative URL ending in ``.js``, or a negative *simplify*.
+        neither ``"inline"`` nor a relative URL ending in ``.js``, or a *simplify* that is not a
+        finite number >= 0.
     """
     _check_options(plotlyjs, simplify)
     check_stroke_ids("stroke types", stroke_types.stroke_id, sketch.stroke_id)
@@ -149,7 +147,8 @@ def _step_traces(sketch: Sketch, stroke_types: StrokeTypes, shape_strokes: Prepr
                  shape_clusters: ShapeClusters, network: CurveNetwork, scribble_clusters: ScribbleClusters,
                  patches: Patches, *, ground_truth: bool, tolerance: float) -> dict[str, list]:
     """Step key -> its traces (a step with nothing to draw has none)."""
-    strokes = simplified_polylines([np.asarray(sketch.stroke(i), np.float64) for i in range(sketch.n_strokes)], tolerance)
+    strokes = simplified_polylines([np.asarray(sketch.stroke(i), np.float64) for i in range(sketch.n_strokes)],
+                                   tolerance)
     pieces = simplified_polylines([np.asarray(p, np.float64) for p in shape_strokes.points], tolerance)
     curves = simplified_polylines(curve_samples(network, _SAMPLES), tolerance)
     ids = np.asarray(sketch.stroke_id, np.int64)

@@ -143,7 +143,8 @@ def test_each_step_draws_what_it_should(wall_page):
     clusters = _group(data, "shape_clusters")
     assert len(clusters) == case.shape_clusters.n_clusters
     assert len({t["line"]["color"] for t in clusters}) == len(clusters)
-    assert clusters[1]["hovertemplate"] == "stroke %{customdata[0]} piece %{customdata[1]}: Shape cluster 1<extra></extra>"
+    assert clusters[1]["hovertemplate"] == ("stroke %{customdata[0]} piece %{customdata[1]}: Shape cluster 1"
+                                            "<extra></extra>")
     assert [100, 1] in clusters[1]["customdata"].tolist()
     # (d) curves, junctions and (no) free ends
     curves = _group(data, "curves")

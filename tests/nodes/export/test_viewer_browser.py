@@ -1,8 +1,8 @@
 """The viewer page in a real browser: headless Chromium (Debian ``chromium`` + ``chromium-driver``,
 installed by ``make test`` as root) opens ``view.html`` from disk (with the shared ``plotly.min.js``
 beside it, and the self-contained page), each renders within :data:`RENDER_S` seconds loading
-nothing but local files, its WebGL scene draws, every step's traces are there and draw, and
-toggling a step in the legend changes the picture.
+nothing but local files, its WebGL scene draws, every step's traces are there and draw, toggling
+a step in the legend changes the picture, and hover labels are formatted from the points' numbers.
 
 WebGL runs on SwiftShader (software, no GPU needed). Selenium is given the system chromedriver,
 so Selenium Manager never runs and nothing is downloaded. Without Chromium the tests skip, naming
@@ -13,6 +13,7 @@ from __future__ import annotations
 import io
 import itertools
 import os
+import re
 import shutil
 import time
 
@@ -260,4 +261,33 @@ def test_toggling_a_step_in_the_legend_changes_the_picture(viewer):
           "step (f) shown again")
     again = _scene(viewer)
     assert _changed(before, again) < 0.01, "showing step (f) again did not restore the picture"
+    assert _console_errors(viewer) == []
+
+
+def test_hover_reads_the_stroke_from_its_numbers(viewer):
+    """Step (b): hovering a drawn stroke shows its id, class and p_shape, formatted from ``customdata``."""
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+
+    (button,) = (b for b in viewer.find_elements(By.CSS_SELECTOR, ".updatemenu-button")
+                 if b.text == STEPS["classification"])
+    button.click()
+    _wait(viewer, f"return {_GD}._fullData.every(t => (t.visible === true) === (t.legendgroup === 'classification'))",
+          "step (b) shown alone")
+    picture = _scene(viewer)
+    left, top, width, height = viewer.execute_script(
+        f"const r = {_GD}._fullLayout.scene._scene.glplot.canvas.getBoundingClientRect();"
+        "return [r.left, r.top, r.width, r.height];")
+    rows, columns = np.nonzero(np.ptp(picture, axis=2) > CHROMA)
+    body = viewer.find_element(By.TAG_NAME, "body")
+    texts: list[str] = []
+    for k in np.linspace(0, len(rows) - 1, 20).astype(int):  # drawn pixels spread over the strokes
+        x = left + columns[k] * width / picture.shape[1] - body.rect["width"] / 2
+        y = top + rows[k] * height / picture.shape[0] - body.rect["height"] / 2
+        ActionChains(viewer).move_to_element_with_offset(body, round(x), round(y)).pause(0.3).perform()
+        texts = [e.text for e in viewer.find_elements(By.CSS_SELECTOR, ".hovertext") if e.text]
+        if texts:
+            break
+    assert texts, "no hover label over any of 20 drawn pixels"
+    assert re.fullmatch(r"stroke 1\d\d: (Shape|Scribble|Noise) \(p_shape \d\.\d\d\)", texts[0]), texts
     assert _console_errors(viewer) == []

@@ -52,7 +52,8 @@ SMALL_GRIDS: dict[str, dict[str, Any]] = {
     "train_classifier": {"rf_n_estimators": (50,), "rf_min_samples_leaf": (1,)},
 }
 #: The scaling targets on a 2-core machine.
-SCALING_TARGETS = {"growth_1600_to_6400_max": 5.0, "seconds_6400_max": 120.0, "peak_mib_6400_max": 4096.0}
+SCALING_TARGETS = {"growth_1600_to_6400_max": 5.0, "seconds_6400_max": 120.0, "peak_mib_6400_max": 4096.0,
+                   "viewer_mib_6400_max": 10.0, "viewer_s_6400_max": 3.0}
 PARALLEL_TARGET = 1.7
 
 
@@ -178,12 +179,17 @@ def bench_scaling(args: argparse.Namespace) -> dict[str, Any]:
     big = by_size.get(6400)
     met = {"growth_1600_to_6400": None if growth is None else growth <= SCALING_TARGETS["growth_1600_to_6400_max"],
            "seconds_6400": None if big is None else big["seconds"] <= SCALING_TARGETS["seconds_6400_max"],
-           "peak_mib_6400": None if big is None else big["peak_mib"] <= SCALING_TARGETS["peak_mib_6400_max"]}
+           "peak_mib_6400": None if big is None else big["peak_mib"] <= SCALING_TARGETS["peak_mib_6400_max"],
+           "viewer_mib_6400": None if big is None or big["viewer_mib"] is None else
+           big["viewer_mib"] <= SCALING_TARGETS["viewer_mib_6400_max"],
+           "viewer_s_6400": None if big is None or "viewer_html" not in big["per_stage"] else
+           big["per_stage"]["viewer_html"] <= SCALING_TARGETS["viewer_s_6400_max"]}
     return {"archetype": args.archetype, "seed": args.seed, "layout": args.layout, "scheduler": scheduler.describe(), "cores": os.cpu_count(),
             "classifier": {"store": source.url, "hash": classifier},
             "sizes": rows, "growth_1600_to_6400": growth, "targets": {**SCALING_TARGETS, "met": met},
             "note": "seconds: the reconstruct job's run (import, stages, exports), synthesis excluded; "
-                    "peak_mib: that subprocess's peak RSS; per_stage: each node's seconds"}
+                    "peak_mib: that subprocess's peak RSS; per_stage: each node's seconds; "
+                    "viewer_mib: the view.html page (plotly.js is a shared file, not counted)"}
 
 
 # --------------------------------------------------------------------------- the dataset's sketches

@@ -49,7 +49,10 @@ def test_scaling_schema(store, capsys):
     assert {"stroke_features", "cluster_shape_strokes", "triangulate_patches", "viewer_html"} <= set(row["per_stage"])
     assert all(s >= 0 for s in row["per_stage"].values()) and set(row["paper_stages"]) == {"i", "ii", "iii", "iv"}
     assert result["growth_1600_to_6400"] is None  # neither size was run
-    assert set(result["targets"]) >= {"growth_1600_to_6400_max", "seconds_6400_max", "peak_mib_6400_max", "met"}
+    assert 0 < row["viewer_mib"] < 1
+    assert set(result["targets"]) >= {"growth_1600_to_6400_max", "seconds_6400_max", "peak_mib_6400_max",
+                                      "viewer_mib_6400_max", "viewer_s_6400_max", "met"}
+    assert result["targets"]["met"]["viewer_mib_6400"] is None  # 6,400 strokes not run
     assert result["classifier"]["store"] == store.url
 
 

@@ -1,6 +1,8 @@
 """The viewer page in a real browser: headless Chromium (Debian ``chromium`` + ``chromium-driver``,
-installed by ``make test`` as root) opens ``view.html`` from disk, its WebGL scene draws, every
-step's traces are there and draw, and toggling a step in the legend changes the picture.
+installed by ``make test`` as root) opens ``view.html`` from disk (with the shared ``plotly.min.js``
+beside it, and the self-contained page), each renders within :data:`RENDER_S` seconds loading
+nothing but local files, its WebGL scene draws, every step's traces are there and draw, toggling
+a step in the legend changes the picture, and hover labels are formatted from the points' numbers.
 
 WebGL runs on SwiftShader (software, no GPU needed). Selenium is given the system chromedriver,
 so Selenium Manager never runs and nothing is downloaded. Without Chromium the tests skip, naming
@@ -11,13 +13,16 @@ from __future__ import annotations
 import io
 import itertools
 import os
+import re
 import shutil
 import time
 
 import numpy as np
 import pytest
 
-from nodes.export.viewer_html import DIV_ID, INITIAL_STEP, STEPS, viewer_html
+from plotly.offline import get_plotlyjs
+
+from nodes.export.viewer_html import DIV_ID, INITIAL_STEP, INLINE, PLOTLY_JS, STEPS, viewer_html
 
 from .helpers import wall_case
 
@@ -26,11 +31,16 @@ pytestmark = pytest.mark.slow
 SIX = [key for key in STEPS if key != "ground_truth"]
 INSTALL = "sudo apt-get install -y --no-install-recommends chromium chromium-driver"
 #: Headless Chromium with software WebGL (ANGLE on SwiftShader); ``--use-gl=swiftshader`` gives no WebGL.
+#: The GPU work in the browser process and compositing on the CPU: no GPU process to start and feed.
 FLAGS = ["--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--use-angle=swiftshader",
-         "--enable-unsafe-swiftshader", "--window-size=1280,900", "--force-device-scale-factor=1",
+         "--enable-unsafe-swiftshader", "--in-process-gpu", "--disable-gpu-compositing",
+         "--window-size=1280,900", "--force-device-scale-factor=1",
          "--no-first-run", "--disable-extensions", "--disable-background-networking",
          "--disable-component-update", "--disable-sync", "--disable-default-apps"]
 TIMEOUT = 60  # seconds; generous, the CPU may be shared
+#: A page must show its scene within this many seconds of being opened (a stated behaviour of the
+#: viewer, so a render-timeout check, not a benchmark: the seconds are printed, the bound is loose).
+RENDER_S = 5.0
 
 # a pixel is "ink" unless near white (the scene background); "coloured" if clearly chromatic
 # (the axes, grid and tick labels are grey or nearly so, every step but (d) draws in colour)
@@ -66,31 +76,53 @@ def browser():
     driver = webdriver.Chrome(service=Service(executable_path=chromedriver), options=options)
     driver.set_page_load_timeout(TIMEOUT)
     driver.set_script_timeout(TIMEOUT)
+    driver.get("about:blank")  # the browser's own start-up is not a page's render time
     try:
         yield driver
     finally:
         driver.quit()
 
 
+def _write_page(folder, plotlyjs: str):
+    case = wall_case()
+    path = folder / "view.html"
+    path.write_text(viewer_html(case.sketch, case.stroke_types, case.shape_strokes, case.shape_clusters,
+                                case.network, case.scribble_clusters, case.patches, plotlyjs=plotlyjs),
+                    encoding="utf-8")
+    return path
+
+
 @pytest.fixture(scope="module")
 def page(tmp_path_factory):
-    case = wall_case()
-    path = tmp_path_factory.mktemp("viewer") / "view.html"
-    path.write_text(viewer_html(case.sketch, case.stroke_types, case.shape_strokes, case.shape_clusters,
-                                case.network, case.scribble_clusters, case.patches), encoding="utf-8")
-    return path
+    """The page as the commands write it: plotly.js in a shared file beside it."""
+    folder = tmp_path_factory.mktemp("viewer")
+    (folder / PLOTLY_JS).write_text(get_plotlyjs(), encoding="utf-8")
+    return _write_page(folder, PLOTLY_JS)
+
+
+@pytest.fixture(scope="module")
+def inline_page(tmp_path_factory):
+    """The self-contained page (``s2s view``), alone in its folder."""
+    return _write_page(tmp_path_factory.mktemp("viewer-inline"), INLINE)
+
+
+def _open(driver, path) -> float:
+    """Open *path* and wait for its 3D scene to be drawn; the seconds since navigation started."""
+    driver.get(path.as_uri())
+    _wait(driver, f"const gd = {_GD}; return !!(gd && gd._fullLayout && gd._fullLayout.scene"
+                  " && gd._fullLayout.scene._scene && gd._fullLayout.scene._scene.glplot)"
+                  " || !!document.querySelector('.no-webgl')",
+          "the plotly 3D scene")
+    if driver.execute_script("return !!document.querySelector('.no-webgl')"):
+        pytest.fail(f"plotly found no WebGL in headless Chromium (flags {' '.join(FLAGS)})")
+    _settle(driver)
+    return driver.execute_script("return performance.now()") / 1000
 
 
 @pytest.fixture
 def viewer(browser, page):
     """The browser with the page freshly loaded and its 3D scene created."""
-    browser.get(page.as_uri())
-    _wait(browser, f"const gd = {_GD}; return !!(gd && gd._fullLayout && gd._fullLayout.scene"
-                   " && gd._fullLayout.scene._scene && gd._fullLayout.scene._scene.glplot)"
-                   " || !!document.querySelector('.no-webgl')",
-          "the plotly 3D scene")
-    if browser.execute_script("return !!document.querySelector('.no-webgl')"):
-        pytest.fail(f"plotly found no WebGL in headless Chromium (flags {' '.join(FLAGS)})")
+    _open(browser, page)
     browser.get_log("browser")  # start each test with an empty console log
     return browser
 
@@ -150,6 +182,21 @@ def _visible_groups(driver) -> set[str]:
 
 def _console_errors(driver) -> list[str]:
     return [e["message"] for e in driver.get_log("browser") if e["level"] == "SEVERE"]
+
+
+@pytest.mark.parametrize("which", ["page", "inline_page"])
+def test_each_page_renders_within_the_bound_from_local_files_only(browser, which, request):
+    path = request.getfixturevalue(which)
+    seconds = _open(browser, path)
+    print(f"{which}: scene drawn {seconds:.2f} s after opening {path.name} ({path.stat().st_size / 1e3:.0f} kB)")
+    assert seconds < RENDER_S, f"{which}: the scene took {seconds:.1f} s to draw (bound {RENDER_S} s)"
+    scripts, fetched = browser.execute_script(
+        "return [[...document.scripts].map(s => s.src).filter(Boolean),"
+        " performance.getEntriesByType('resource').map(e => e.name)]")
+    assert scripts == ([(path.parent / PLOTLY_JS).as_uri()] if which == "page" else [])
+    assert all(url.startswith("file://") for url in fetched), fetched  # offline: nothing from a network
+    assert _visible_groups(browser) == {INITIAL_STEP} and _ink(_scene(browser)) > 0.03
+    assert _console_errors(browser) == []
 
 
 def test_the_webgl_scene_draws(viewer):
@@ -214,4 +261,33 @@ def test_toggling_a_step_in_the_legend_changes_the_picture(viewer):
           "step (f) shown again")
     again = _scene(viewer)
     assert _changed(before, again) < 0.01, "showing step (f) again did not restore the picture"
+    assert _console_errors(viewer) == []
+
+
+def test_hover_reads_the_stroke_from_its_numbers(viewer):
+    """Step (b): hovering a drawn stroke shows its id, class and p_shape, formatted from ``customdata``."""
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+
+    (button,) = (b for b in viewer.find_elements(By.CSS_SELECTOR, ".updatemenu-button")
+                 if b.text == STEPS["classification"])
+    button.click()
+    _wait(viewer, f"return {_GD}._fullData.every(t => (t.visible === true) === (t.legendgroup === 'classification'))",
+          "step (b) shown alone")
+    picture = _scene(viewer)
+    left, top, width, height = viewer.execute_script(
+        f"const r = {_GD}._fullLayout.scene._scene.glplot.canvas.getBoundingClientRect();"
+        "return [r.left, r.top, r.width, r.height];")
+    rows, columns = np.nonzero(np.ptp(picture, axis=2) > CHROMA)
+    body = viewer.find_element(By.TAG_NAME, "body")
+    texts: list[str] = []
+    for k in np.linspace(0, len(rows) - 1, 20).astype(int):  # drawn pixels spread over the strokes
+        x = left + columns[k] * width / picture.shape[1] - body.rect["width"] / 2
+        y = top + rows[k] * height / picture.shape[0] - body.rect["height"] / 2
+        ActionChains(viewer).move_to_element_with_offset(body, round(x), round(y)).pause(0.3).perform()
+        texts = [e.text for e in viewer.find_elements(By.CSS_SELECTOR, ".hovertext") if e.text]
+        if texts:
+            break
+    assert texts, "no hover label over any of 20 drawn pixels"
+    assert re.fullmatch(r"stroke 1\d\d: (Shape|Scribble|Noise) \(p_shape \d\.\d\d\)", texts[0]), texts
     assert _console_errors(viewer) == []

@@ -37,21 +37,25 @@ CASSIE_TUNING = CASSIE_DEFAULT.parent / "cassie-tuning"
 #: ends and the next continues it is a node of CASSIE's network, not one edge drawn as two strokes
 #: (``continuation_angle`` 0: no merges at junctions of degree 2, and no continuations of facing
 #: free ends either), and where it joined two curves they touch, so an end 3 mm or more from a curve
-#: is no junction either (``radius_scale`` 0.75 of the 4 mm width, for 1.5 widths of hand-drawn
-#: strokes' imprecision). CASSIE's curves drawn over or along each other cross at several places, each
-#: a node of its network (``max_pair_connections`` 2), and a corner inside one of its curves is no
-#: node of it (``corner_angle`` π: strokes are not cut at corners; the cut is for a hand-drawn
+#: is no junction either (``radius_scale`` 0.7 of the 4 mm width, for 1.5 widths of hand-drawn
+#: strokes' imprecision; the curves must then follow the strokes to a fraction of a millimetre:
+#: ``smoothing`` 0.02, ``max_fit_error`` 0.05 in both fits, and a lone stroke's curve fitted to it as
+#: drawn, ``lone_strokes_as_drawn``), and a curve that crosses another a centimetre or two from its
+#: end overhangs it there, a piece of CASSIE's network, rather than ends on it (``endpoint_fraction``
+#: 0.03 of its length). CASSIE's curves drawn over or along each other cross at several places,
+#: each a node of its network (``max_pair_connections`` 4), and a corner inside one of its curves
+#: is no node of it (``corner_angle`` π: strokes are not cut at corners; the cut is for a hand-drawn
 #: stroke drawing two edges round their corner, which would otherwise cluster as one), and a
 #: closed curve's seam is a node of it, where its stroke starts and ends (``seam_at_stroke_start``,
 #: ``seam_ends_only``).
 #: Measured on the CASSIE tuning sketches' neatened curves against their sketch graph.
 NEATENED_PARAMS: dict[str, dict[str, Any]] = {
-    "preprocess_shape_strokes": {"corner_angle": float(np.pi)},
+    "preprocess_shape_strokes": {"corner_angle": float(np.pi), "smoothing": 0.02},
     "cluster_shape_strokes": {"eps": 1e-6},
-    "consolidate_clusters": {"seam_at_stroke_start": True},
+    "consolidate_clusters": {"seam_at_stroke_start": True, "lone_strokes_as_drawn": True, "max_fit_error": 0.05},
     "recover_topology": {"reach_scale": 0.0, "min_isolated_length": 0.0, "min_spur_length": 0.0,
-                         "continuation_angle": 0.0, "max_pair_connections": 2,
-                         "seam_ends_only": True, "radius_scale": 0.75, "snap_scale": 0.0},
+                         "continuation_angle": 0.0, "max_pair_connections": 4, "endpoint_fraction": 0.03,
+                         "seam_ends_only": True, "radius_scale": 0.7, "snap_scale": 0.0, "max_fit_error": 0.05},
 }
 
 

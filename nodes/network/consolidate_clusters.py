@@ -49,6 +49,7 @@ def consolidate_clusters(
     min_knot_span: float = 5.0,
     closed_loops: bool = True,
     seam_at_stroke_start: bool = False,
+    lone_strokes_as_drawn: bool = False,
 ) -> EdgeCurves:
     """One cubic B-spline per bifurcation-free part of every Shape cluster.
 
@@ -125,6 +126,12 @@ def consolidate_clusters(
     away from the points and stops short of the edge's ends.
     A cluster thinned to a single point gives a degenerate curve (4 equal control points).
 
+    **Lone strokes.** With ``lone_strokes_as_drawn``, a cluster of one stroke skips the
+    thinning, the Y-junction split and the ordering: its curve is fitted to the stroke's own
+    points in drawing order. Our addition, for exact curves drawn once (CASSIE's neatened
+    curves), which have no strands to thin: the thinning would round their corners within H,
+    and the tree's order would fold a stroke that runs back along itself.
+
     **Density bound.** Our addition, for scale: a cluster's pooled points are first bounded to
     ``max_cell_points`` per cube of side H (a grid anchored at the cluster's lowest corner):
     in a fuller cube, that many are kept, evenly spaced in stroke order. Every later step
@@ -171,6 +178,8 @@ def consolidate_clusters(
         Start a closed loop's order, and so its curve, where its first stroke starts (see
         **Ordering**), for curves whose seams are nodes to recover (CASSIE's neatened curves);
         False: where its tree's diameter ends.
+    lone_strokes_as_drawn : bool, default False
+        Fit a one-stroke cluster to its stroke's points as drawn (see **Lone strokes**).
     mls_iterations : int, default 3
         Maximum number of MLS passes (Lee: 2–5), >= 1.
     mls_tolerance : float, default 0.01
@@ -230,9 +239,11 @@ def consolidate_clusters(
 
     # Pass 1: per-cluster EMST neighbourhoods, then one batched MLS over all points.
     cluster_rows, thickness, centres, members = [], np.zeros(len(points)), [], []
+    lone = np.bincount(label, minlength=clusters.n_clusters) == 1 if lone_strokes_as_drawn \
+        else np.zeros(clusters.n_clusters, bool)
     for k in range(clusters.n_clusters):
         rows = np.flatnonzero(label[point_stroke] == k)
-        if rows.size == 0:
+        if rows.size == 0 or lone[k]:
             cluster_rows.append(rows)
             continue
         h = thickness_scale * float(width[label == k].mean())
@@ -260,14 +271,13 @@ def consolidate_clusters(
             continue
         member_strokes = np.flatnonzero(label == k)
         h = thickness_scale * float(width[member_strokes].mean())
-        p = thinned[rows]
-        tree = emst(p, _graph_radius(p, emst_radius_scale * h))
-        pieces = split_at_junctions(tree, p, ratio=bifurcation_ratio, min_reach=branch_reach_scale * h)
-        ids = _piece_strokes(pieces, point_stroke[rows], member_strokes)
+        if lone[k]:
+            parts = [(points[rows], member_strokes)]
+        else:
+            parts = _ordered_parts(thinned[rows], point_stroke[rows], member_strokes, h, bifurcation_ratio,
+                                   emst_radius_scale, branch_reach_scale, closed_loops)
         drawn = (points[offsets[member_strokes + 1] - 1] - points[offsets[member_strokes]]).sum(axis=0)
-        for piece, piece_strokes in zip(pieces, ids):
-            ordered = order_piece(tree, piece, p, h, closed_loops=closed_loops)
-            chain = p[ordered]
+        for chain, piece_strokes in parts:
             if seam_at_stroke_start and closed_loops and _is_closed(chain, h):
                 start = int(np.argmin(np.linalg.norm(chain - points[offsets[int(np.min(piece_strokes))]], axis=1)))
                 chain = np.roll(chain, -start, axis=0)
@@ -293,6 +303,18 @@ def consolidate_clusters(
         width=np.asarray(out_width, dtype=np.float64),
         strokes=Ragged.from_list(out_strokes, dtype=np.int64),
     )
+
+
+def _ordered_parts(p: np.ndarray, point_stroke: np.ndarray, member_strokes: np.ndarray, h: float, ratio: float,
+                   emst_radius_scale: float, branch_reach_scale: float,
+                   closed_loops: bool) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The thinned points *p* of one cluster split at its Y-junctions: each part's points in path
+    order and the (row numbers of the) strokes it lists."""
+    tree = emst(p, _graph_radius(p, emst_radius_scale * h))
+    pieces = split_at_junctions(tree, p, ratio=ratio, min_reach=branch_reach_scale * h)
+    ids = _piece_strokes(pieces, point_stroke, member_strokes)
+    return [(p[order_piece(tree, piece, p, h, closed_loops=closed_loops)], piece_strokes)
+            for piece, piece_strokes in zip(pieces, ids)]
 
 
 def _check_parameters(ratio, n_control, iterations, tolerance, thickness, radius, min_branch, reach) -> None:

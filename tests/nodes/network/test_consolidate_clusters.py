@@ -395,3 +395,35 @@ def test_control_points_are_added_until_a_rounded_part_is_followed():
 def test_a_straight_edge_keeps_the_papers_four_control_points():
     strokes, clusters = _over_sketched()
     assert [len(c) for c in consolidate_clusters(strokes, clusters).control_points] == [4]
+
+
+def _hairpin() -> np.ndarray:
+    """One stroke out along x and back half a width beside itself, stopping a quarter of the way home."""
+    out = _line([0.0, 0.0, 0.0], [0.2, 0.0, 0.0], 200)
+    back = _line([0.2, 0.5 * W, 0.0], [0.05, 0.5 * W, 0.0], 150)
+    return np.concatenate([out, back])
+
+
+def test_a_lone_stroke_as_drawn_keeps_its_own_order():
+    hairpin = _hairpin()
+    strokes = make_strokes([hairpin])
+    clusters = make_clusters(strokes, [0])
+    thinned = consolidate_clusters(strokes, clusters)  # the two strands thin into one, ordered end to end
+    assert min(np.linalg.norm(_sample(thinned, 0, 2) - hairpin[-1], axis=1)) > 10 * W
+    drawn = consolidate_clusters(strokes, clusters, lone_strokes_as_drawn=True)
+    assert drawn.n_curves == 1
+    assert np.linalg.norm(_sample(drawn, 0, 2) - hairpin[[0, -1]], axis=1).max() <= 0.1 * W
+    assert _gap(drawn, hairpin, 0.9) < 0.5 * W  # all but the sharp turn, which no knot span that short follows
+    np.testing.assert_array_equal(np.asarray(drawn.points[0]), np.asarray(strokes.points[0]))
+
+
+def test_lone_strokes_as_drawn_leaves_clusters_of_several_strokes_alone():
+    pair, _ = _over_sketched()
+    lone = _line([0.0, 0.1, 0.0], [0.3, 0.1, 0.0])
+    strokes = make_strokes([np.asarray(pair.points[0]), np.asarray(pair.points[1]), lone])
+    clusters = make_clusters(strokes, [0, 0, 1])
+    default = consolidate_clusters(strokes, clusters)
+    drawn = consolidate_clusters(strokes, clusters, lone_strokes_as_drawn=True)
+    np.testing.assert_array_equal(np.asarray(drawn.control_points[0]), np.asarray(default.control_points[0]))
+    np.testing.assert_array_equal(np.asarray(drawn.points[1]), np.asarray(strokes.points[2]))
+    assert drawn.strokes[1].tolist() == [strokes.stroke_id[2]]

@@ -45,12 +45,13 @@ CASSIE_TUNING = CASSIE_DEFAULT.parent / "cassie-tuning"
 #: 0.03 of its length). CASSIE's curves drawn over or along each other cross at several places,
 #: each a node of its network (``max_pair_connections`` 4), and a corner inside one of its curves
 #: is no node of it (``corner_angle`` π: strokes are not cut at corners; the cut is for a hand-drawn
-#: stroke drawing two edges round their corner, which would otherwise cluster as one), and a
+#: stroke drawing two edges round their corner, which would otherwise cluster as one), nor is a
+#: sharp turn at its end a hook the controller drew (``hook_length`` 0: no end is trimmed), and a
 #: closed curve's seam is a node of it, where its stroke starts and ends (``seam_at_stroke_start``,
 #: ``seam_ends_only``).
 #: Measured on the CASSIE tuning sketches' neatened curves against their sketch graph.
 NEATENED_PARAMS: dict[str, dict[str, Any]] = {
-    "preprocess_shape_strokes": {"corner_angle": float(np.pi), "smoothing": 0.02},
+    "preprocess_shape_strokes": {"corner_angle": float(np.pi), "smoothing": 0.02, "hook_length": 0.0},
     "cluster_shape_strokes": {"eps": 1e-6},
     "consolidate_clusters": {"seam_at_stroke_start": True, "lone_strokes_as_drawn": True, "max_fit_error": 0.05},
     "recover_topology": {"reach_scale": 0.0, "min_isolated_length": 0.0, "min_spur_length": 0.0,

@@ -43,7 +43,8 @@ CASSIE_TUNING = CASSIE_DEFAULT.parent / "cassie-tuning"
 #: drawn, ``lone_strokes_as_drawn``), and a curve that crosses another a centimetre or two from its
 #: end overhangs it there, a piece of CASSIE's network, rather than ends on it (``endpoint_fraction``
 #: 0.03 of its length). CASSIE's curves drawn over or along each other cross at several places,
-#: each a node of its network (``max_pair_connections`` 4), and a corner inside one of its curves
+#: each a node of its network (``max_pair_connections`` 4; split points within one width are one,
+#: ``split_merge_scale`` 1, as they were tuned), and a corner inside one of its curves
 #: is no node of it (``corner_angle`` π: strokes are not cut at corners; the cut is for a hand-drawn
 #: stroke drawing two edges round their corner, which would otherwise cluster as one), nor is a
 #: sharp turn at its end a hook the controller drew (``hook_length`` 0: no end is trimmed), and a
@@ -56,7 +57,8 @@ NEATENED_PARAMS: dict[str, dict[str, Any]] = {
     "consolidate_clusters": {"seam_at_stroke_start": True, "lone_strokes_as_drawn": True, "max_fit_error": 0.05},
     "recover_topology": {"reach_scale": 0.0, "min_isolated_length": 0.0, "min_spur_length": 0.0,
                          "continuation_angle": 0.0, "max_pair_connections": 4, "endpoint_fraction": 0.03,
-                         "seam_ends_only": True, "radius_scale": 0.7, "snap_scale": 0.0, "max_fit_error": 0.05},
+                         "seam_ends_only": True, "radius_scale": 0.7, "snap_scale": 0.0, "max_fit_error": 0.05,
+                         "split_merge_scale": 1.0},
 }
 
 

@@ -130,7 +130,8 @@ def test_runs_and_nodes(capsys, warm_store):
     _, nodes = _json(capsys, ["nodes", "toy", "--json"])
     smooth = next(n for n in nodes if n["name"] == "smooth")
     assert smooth["inputs"] == ["clipped"] and smooth["outputs"] == ["smoothed"]
-    assert {"name": "window", "type": "int", "default": 5, "doc": "Window length in samples."} in smooth["params"]
+    window = {"name": "window", "type": "int", "default": 5, "doc": "Window length in samples.", "range": [">= 1"]}
+    assert window in smooth["params"]
     assert next(n for n in nodes if n["name"] == "dataset_summary")["fan_in"]
 
 

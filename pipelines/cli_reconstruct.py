@@ -108,9 +108,14 @@ def write_plotlyjs(folder: Path) -> Path:
 
 
 def _executions_digest(record: RunRecord, item: str) -> str:
+    """What an item's summary depends on: each execution's key, warnings and whether it succeeded
+    (computed, cached and cutoff alike: a warm rerun of a cold run reuses the summary)."""
     from s2s_graph.hashing import hash_value
 
-    return hash_value(sorted([e.node, e.key or "", e.status, list(e.warnings)] for e in record.of_item(item)))
+    def outcome(status: str) -> str:
+        return "ok" if status in ("computed", "cached", "cutoff") else status
+
+    return hash_value(sorted([e.node, e.key or "", outcome(e.status), list(e.warnings)] for e in record.of_item(item)))
 
 
 def write_sketch(store: Store, record: RunRecord, item: str, out: Path, files: Mapping[str, str],

@@ -77,6 +77,8 @@ def test_exported_dataset_sketch(built, common, tmp_path, capsys):
     again = json.loads((out / "report.json").read_text())
     assert store.read_run(again["run_id"])["summary"]["computed"] == 0
     assert again["counts"] == first["counts"]
+    # computed then cached is the same outcome: the summary is reused, not rebuilt from the artifacts
+    assert again["executions_digest"] == first["executions_digest"]
     # from the file, the same network as `s2s view` over the dataset's own sketch artifact
     assert main(["view", "P02_03", "-o", str(tmp_path / "view.html"), *common]) == 0
     view = (tmp_path / "view.html").read_text()

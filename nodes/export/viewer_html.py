@@ -210,7 +210,11 @@ _INT_RANGES = {f"<{t.str[1:]}": (int(np.iinfo(t).min), int(np.iinfo(t).max))
 
 def _typed(values: np.ndarray) -> dict:
     """A plotly.js typed array (``dtype``, base64 ``bdata``, ``shape`` when 2-D), as plotly.py writes numpy
-    arrays: integers in the smallest type that holds them, floats as float32."""
+    arrays: integers in the smallest type that holds them, floats as float32.
+
+    Not plotly's own ``_plotly_utils.utils.to_typed_array_spec`` (a private module): it narrows only
+    64-bit integers, never to unsigned types, and leaves empty arrays as lists.
+    """
     a = np.asarray(values)
     if a.dtype.kind in "iub":
         lo, hi = (int(a.min()), int(a.max())) if a.size else (0, 0)

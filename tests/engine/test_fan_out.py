@@ -161,5 +161,5 @@ def test_doctests():
 
     import s2s_graph.node
 
-    assert doctest.testmod(s2s_graph.node).attempted > 0
-    assert doctest.testmod(s2s_graph.node).failed == 0
+    result = doctest.testmod(s2s_graph.node)
+    assert result.attempted > 0 and result.failed == 0
